@@ -30,7 +30,7 @@ expect "steady with twist (the default)" 0 $BIN steady --psi 15 --sp 1:1e3:4 --s
 expect "actuation A" 0 $BIN steady --actuation A --no-twist --psi 1 --sp 0.1:1e4:5 --segments 200
 cp "$OUT" "$TMPD/a1"
 expect "linear psi 1 again" 0 $BIN linear --psi 1 --sp 0.1:1e4:5
-paste "$TMPD/a1" "$OUT" | awk -F'\t' 'NR > 1 { if ($7 < 0.998 || $7 > 1.0001) exit 1; d = $2 / $10 - 1; if (d > 5e-3 || d < -5e-3) exit 1 }' \
+paste "$TMPD/a1" "$OUT" | awk -F'\t' 'NR > 1 { if ($7 < 0.998 || $7 > 1.0001) exit 1; d = $2 / $13 - 1; if (d > 5e-3 || d < -5e-3) exit 1 }' \
   && ok "actuation A at psi 1: tilt 1 deg within 0.2 %, Fz within 0.5 % of linear" || bad "actuation A psi 1" "$(paste "$TMPD/a1" "$OUT")"
 expect "actuation A at 15 deg" 0 $BIN steady --actuation A --no-twist --psi 15 --sp 0.1:1e4:9 --segments 100
 awk -F'\t' 'NR > 2 && ($2 <= f || $8 <= t) { exit 1 } NR > 1 { f = $2; t = $8; q = $2 / ($8 * $8); if (q < 0.04 || q > 0.07) exit 1 }' "$OUT" \

@@ -47,7 +47,29 @@ expect "two torques" 2 $BIN run scenes/rampB-0mm.ini --set drive.torque=1e-8 --n
 grep_err "names the torque" 'give only one of drive.torque, drive.tz'
 expect "torque without its mode" 2 $BIN run scenes/default.ini --set drive.tz=0.1 --no-output
 grep_err "torque needs the mode" 'drive.tz: needs drive.mode = axial_torque'
-expect "transverse torques not yet" 2 $BIN run scenes/rampB-0mm.ini --set drive.mode=transverse_torque --no-output
+expect "transverse torques need a rate" 2 $BIN run scenes/rampB-0mm.ini --set drive.mode=transverse_torque --no-output
+grep_err "names the rate" "drive.rpm: required key missing"
+expect "transverse torques with a tilt" 2 $BIN run scenes/rampB-0mm.ini --set drive.mode=transverse_torque --set drive.sp=10 --no-output
+grep_err "names drive.psi" 'drive.psi: not with drive.mode = transverse_torque'
+
+# actuation A: from its steady state (a fixed point: it stays, to the solver's
+# tolerance, although unstable), and from rest to a stable large-tilt state
+expect "actuation A from steady" 0 $BIN run scenes/actA-sp10.ini -o "$TMPD/a.h5" --set numerics.t_end=3000
+expect "actuation A from rest, T 3" 0 $BIN run scenes/actA-sp10.ini -o "$TMPD/a3.h5" --set drive.start=rest \
+  --set drive.txy=3 --set numerics.steady_tol=1e-7 --set numerics.rtol=1e-9
+grep -q '^steady=1' "$ERR" && ok "the run from rest at T 3 becomes steady" || bad "T 3 steady" "$(cat "$ERR")"
+/usr/bin/python3 - "$TMPD/a.h5" "$TMPD/a3.h5" <<'PY' && ok "actuation A files: tilt and amplitude series; steady start stays" || bad "actuation A files" "layout or values"
+import sys, h5py, numpy as np
+a, b = h5py.File(sys.argv[1], "r"), h5py.File(sys.argv[2], "r")
+s = a["series"]
+assert s["torque"].shape == s["tilt"].shape == s["time"].shape
+assert np.all(s["torque"][:] == 0.65)
+# the fixed point stays: perturbed only by IDA's local errors (rtol 1e-7)
+assert np.ptp(s["tilt"][:]) < 1e-6 and abs(np.degrees(s["tilt"][0]) - 14.0) < 0.5
+# the large-tilt state: the same tilt from any start (50 deg at N 50, L/a 115)
+t = b["series/tilt"][:]
+assert abs(t[-1] - t[-2]) < 1e-6 and 45 < np.degrees(t[-1]) < 55
+PY
 expect "torque ramp run" 0 $BIN run scenes/rampB-0mm.ini -o "$TMPD/ramp.h5" --set numerics.t_end=4000 --set output.interval=200
 /usr/bin/python3 - "$TMPD/ramp.h5" <<'PY' && ok "ramp file has the applied torque and the rate" || bad "ramp file" "layout"
 import sys, h5py

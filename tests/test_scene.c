@@ -668,7 +668,7 @@ TEST(err_two_speeds)
                f);
 }
 
-TEST(err_mode_not_implemented)
+TEST(err_torque_modes)
 {
   whirl_scene sc;
   const char *f = path_of("mode.ini");
@@ -676,8 +676,38 @@ TEST(err_mode_not_implemented)
   CHECK_MSG_IS(load_min_plus(&sc, "mode.ini", "mode = axial_torque\n"),
                "%s:8: drive.mode: 'axial_torque' needs numerics.model = rod", f);
   CHECK(sc.drive == WHIRL_DRIVE_AXIAL_TORQUE, "the value is parsed (drive %d)", (int)sc.drive);
+  /* actuation A: the rod, no twist, no psi (the tilt results), one amplitude */
   CHECK_MSG_IS(load_min_plus(&sc, "mode.ini", "mode = transverse_torque\n"),
-               "%s:8: drive.mode: 'transverse_torque' is not implemented yet", f);
+               "%s:8: drive.mode: 'transverse_torque' needs numerics.model = rod", f);
+  CHECK_MSG_IS(load_min_plus(&sc, "mode.ini", "mode = transverse_torque\ntxy = 1\n[numerics]\n"
+                                              "model = rod\n[rod]\ntwist = 1\n"),
+               "%s:13: rod.twist: the pin of transverse_torque has no twist yet (rod.twist = 0)", f);
+  CHECK_MSG_IS(load_min_plus(&sc, "mode.ini", "mode = transverse_torque\npsi = 10\n[numerics]\n"
+                                              "model = rod\n"),
+               "%s:9: drive.psi: not with drive.mode = transverse_torque: the tilt results from "
+               "the torques", f);
+  CHECK_MSG_IS(load_min_plus(&sc, "mode.ini", "mode = transverse_torque\n[numerics]\nmodel = rod\n"),
+               "%s:10: drive.torque: required key missing with drive.mode = transverse_torque (or "
+               "drive.txy)", f);
+  CHECK_MSG_IS(load_min_plus(&sc, "mode.ini", "mode = transverse_torque\ntxy = 1\ntorque = 2e-3\n"
+                                              "[numerics]\nmodel = rod\n"),
+               "%s:10: drive.torque: give only one of drive.torque, drive.txy", f);
+  CHECK_MSG_IS(load_min_plus(&sc, "mode.ini", "mode = transverse_torque\ntxy = 1\ntz = 2\n"
+                                              "[numerics]\nmodel = rod\n"),
+               "%s:10: drive.tz: needs drive.mode = axial_torque", f);
+  CHECK_MSG_IS(load_min_plus(&sc, "mode.ini", "txy = 1\n"),
+               "%s:8: drive.txy: needs drive.mode = transverse_torque", f);
+  CHECK_MSG_IS(load_min_plus(&sc, "mode.ini", "start = steady\n"),
+               "%s:8: drive.start: needs drive.mode = transverse_torque", f);
+  CHECK_MSG_IS(load_min_plus(&sc, "mode.ini", "start = still\n"),
+               "%s:8: drive.start: must be one of rest, steady (got 'still')", f);
+  CHECK_MSG_IS(load_min_plus(&sc, "mode.ini", "txy = -1\n"),
+               "%s:8: drive.txy: must be > 0 (got -1)", f);
+  CHECK_OK(load_min_plus(&sc, "mode.ini", "mode = transverse_torque\ntxy = 0.5\nstart = steady\n"
+                                          "[numerics]\nmodel = rod\n"));
+  CHECK(sc.drive == WHIRL_DRIVE_TRANSVERSE_TORQUE && sc.txy == 0.5 && sc.start == 1 &&
+            sc.phys.psi == 0,
+        "drive %d txy %g start %d psi %g", (int)sc.drive, sc.txy, sc.start, sc.phys.psi);
 }
 
 TEST(err_radius_not_smaller)
@@ -835,7 +865,7 @@ int main(void)
   RUN(err_missing_required);
   RUN(err_missing_required_set_only);
   RUN(err_two_speeds);
-  RUN(err_mode_not_implemented);
+  RUN(err_torque_modes);
   RUN(err_radius_not_smaller);
   RUN(err_slenderness);
   RUN(err_eccentricity_not_smaller);

@@ -15,9 +15,11 @@
  *     [R_y R_Omega; g_y g_Omega] z = -lambda [R_ydot 0; g_ydot 0] z,
  * a generalised eigenproblem; its eigenvalues nearest zero (the slow ones,
  * where the folds are) are found by Arnoldi iteration on the shift-invert
- * operator -A^{-1} B (24 vectors, LAPACK dgeev on the Hessenberg matrix):
+ * operator -A^{-1} B (40 vectors, LAPACK dgeev on the Hessenberg matrix):
  * the state is stable if all converged ones within a factor 1e3 of the
- * slowest have Re lambda < 0. */
+ * slowest have Re lambda < 0.  The same without the border gives the
+ * stability under the prescribed rate (or the prescribed couple of the pin,
+ * actuation A): R_y z = -lambda R_ydot z. */
 #ifndef WHIRL_CONTINUATION_H
 #define WHIRL_CONTINUATION_H
 
@@ -49,5 +51,12 @@ int whirl_continue(const whirl_rod_params *p, double sp0, double sp1, whirl_bran
 /* The stability of the steady state y at rate omega under torque control:
  * 1 stable, 0 unstable, < 0 on failure; *lead gets the largest Re lambda. */
 int whirl_torque_stability(whirl_rod *rod, double omega, const double *y, double *lead);
+
+/* The stability of the steady state y at rate omega under the prescribed
+ * rate, or under the prescribed couple if the rod has a pin (actuation A):
+ * 1 stable, 0 unstable, < 0 on failure; *lead gets the largest Re lambda
+ * (1/tau) and *lead_im (may be NULL) its |Im lambda|. */
+int whirl_rate_stability(whirl_rod *rod, double omega, const double *y, double *lead,
+                         double *lead_im);
 
 #endif

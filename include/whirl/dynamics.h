@@ -4,7 +4,12 @@
  * Units: time over tau, rates times tau (a constant rate is Omega = Sp).
  * The rate schedule is piecewise linear: Omega(t) = Sp f(t) with f through
  * the points (t_k, f_k), constant before the first and after the last; no
- * points means f = 1.  The clamp's angle is phi(t) = integral of Omega. */
+ * points means f = 1.  The clamp's angle is phi(t) = integral of Omega.
+ *
+ * Actuation A (pin = 1): the rod has a pin (whirl_rod_set_pin) and the
+ * couple m(t) = txy f(t) e_x in the rotating frame, i.e. T_x = T_xy f cos
+ * Omega t, T_y = T_xy f sin Omega t in the lab: the schedule scales the
+ * couple, and the rate is the constant Sp. */
 #ifndef WHIRL_DYNAMICS_H
 #define WHIRL_DYNAMICS_H
 
@@ -20,6 +25,8 @@ typedef struct {
   double rtol, atol;            /* IDA tolerances on the positions (units of L) */
   double steady_tol;            /* > 0: stop once max|xdot| <= steady_tol max|v| */
   double t_start;               /* start time (0; a resumed run starts later) */
+  int pin;                      /* 1: actuation A, the couple below on the pin */
+  double txy;                   /* its nominal amplitude T_xy over kappa/L */
 } whirl_dyn_config;
 
 typedef struct {
@@ -39,6 +46,8 @@ typedef struct {
 } whirl_dyn_stats;
 
 double whirl_dyn_rate(const whirl_dyn_config *c, double t);
+/* The amplitude of the pin's couple at t (0 without a pin). */
+double whirl_dyn_couple(const whirl_dyn_config *c, double t);
 double whirl_dyn_angle(const whirl_dyn_config *c, double t);
 
 /* Consistent rates for state y (tensions in y are replaced): solves the

@@ -43,8 +43,12 @@ typedef struct {
   double t_end;      /* [numerics] t_end [s]; 0 = not given (3 tau) */
   double steady_tol; /* [numerics] steady_tol: stop once this steady; 0 = off */
   double step;       /* [numerics] step [s]: fixed step of torque-driven runs; 0 = tau/400 */
-  double torque;     /* [drive] torque [N m] (axial_torque); 0 = not given */
+  double torque;     /* [drive] torque [N m]: axial (axial_torque) or the amplitude T_xy
+                      * (transverse_torque); 0 = not given */
   double tz;         /* [drive] tz: the same over kappa/L; 0 = not given */
+  double txy;        /* [drive] txy: amplitude of the transverse torques over kappa/L
+                      * (transverse_torque; drive.torque gives it in N m); 0 = not given */
+  int start;         /* [drive] start: 0 rest (straight along z), 1 steady (transverse_torque) */
   double interval;   /* [output] interval [s] between stored frames (rod); 0 = t_end/100 */
   char schedule[256]; /* [drive] schedule: "t:f, t:f, ..." (s : fraction of the rate) */
   int nsched;         /* points of the parsed schedule (0: constant rate) */

@@ -27,6 +27,13 @@ double whirl_steady_sp(const whirl_steady *st);
  * or below.  On failure the message names Sp and the residual. */
 int whirl_steady_goto(whirl_steady *st, double sp);
 
+/* Actuation A: the steady state of the pinned rod (whirl_rod_set_pin) at
+ * Sp under the couple m (rotating frame), from the rod at rest along z by
+ * Newton's method with the couple raised from 0 to m in adaptive fractions.
+ * The rod's pin is left at m.  On failure the message names the fraction
+ * reached. */
+int whirl_steady_pinned(whirl_steady *st, double sp, const double m[3]);
+
 /* Observables of the current state. */
 void whirl_steady_observables(whirl_steady *st, whirl_observables *obs);
 

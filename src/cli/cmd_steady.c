@@ -14,6 +14,7 @@
 
 #include "cli/commands.h"
 #include "cli/problem.h"
+#include "whirl/continuation.h"
 #include "whirl/error.h"
 #include "whirl/linear.h"
 #include "whirl/steady.h"
@@ -34,7 +35,8 @@ int whirl_cmd_steady(int argc, char **argv)
   opts[CLI_PROBLEM_NOPTS + 2] =
       (cli_opt){"--actuation", "speed|A", "-", "speed",
                 "A: a pin driven by two transverse torques, of the amplitude Txy the linear model "
-                "needs for --psi (prints the resulting tilt)",
+                "needs for --psi (prints the resulting tilt, and the growth rate of the "
+                "precession the pin lets loose: stable = 0 when it grows)",
                 OPT_STRING, &actuation, 0};
   cli_spec spec = {"steady", "whirl steady [options]",
                    "Steady rotating states of the geometrically exact rod (Newton's method in the\n"
@@ -68,10 +70,11 @@ int whirl_cmd_steady(int argc, char **argv)
     fprintf(stderr, "whirl steady: cannot allocate the rod (N = %d)\n", segments);
     return 1;
   }
-  whirl_tsv_observables_header(stdout, act_a ? "tilt_deg\tTxy_applied" : NULL);
+  whirl_tsv_observables_header(stdout,
+                               act_a ? "tilt_deg\tTxy_applied\tgrowth\tfrequency\tstable" : NULL);
   for (int i = 0; i < pb.sp.count; i++) {
     whirl_observables o;
-    double extra[2] = {0, 0};
+    double extra[5] = {0, 0, 0, 0, 0};
     if (act_a) { /* the amplitude the linear model needs for the tilt psi */
       whirl_observables lo;
       whirl_linear_point(cli_range_value(&pb.sp, i), pb.psi, pb.eccentricity, pb.ratio, &lo);
@@ -87,9 +90,18 @@ int whirl_cmd_steady(int argc, char **argv)
     }
     whirl_steady_observables(sd, &o);
     if (act_a) {
-      extra[0] = whirl_rod_base_tilt(whirl_steady_rod(sd), whirl_steady_state(sd)) * 180 / M_PI;
+      whirl_rod *rod = whirl_steady_rod(sd);
+      extra[0] = whirl_rod_base_tilt(rod, whirl_steady_state(sd)) * 180 / M_PI;
+      const int stable = whirl_rate_stability(rod, o.sp, whirl_steady_state(sd), &extra[2], &extra[3]);
+      if (stable < 0) {
+        fflush(stdout);
+        fprintf(stderr, "whirl steady: the stability at Sp = %g could not be computed\n", o.sp);
+        whirl_steady_free(sd);
+        return 1;
+      }
+      extra[4] = stable;
     }
-    whirl_tsv_observables_row(stdout, &o, extra, act_a ? 2 : 0);
+    whirl_tsv_observables_row(stdout, &o, extra, act_a ? 5 : 0);
   }
   whirl_newton_stats s = whirl_steady_stats(sd);
   fprintf(stderr, "newton_iterations=%d\njacobians=%d\nresidual_evals=%d\n", s.iterations,

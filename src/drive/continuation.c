@@ -3,6 +3,7 @@
  * (whirl/continuation.h has the equations). */
 #include "whirl/continuation.h"
 
+#include <assert.h>
 #include <lapacke.h>
 #include <math.h>
 #include <stdlib.h>
@@ -314,41 +315,32 @@ int whirl_continue(const whirl_rod_params *p, double sp0, double sp1, whirl_bran
 /* Stability under torque control.                                         */
 /* ---------------------------------------------------------------------- */
 
-enum { ARNOLDI_K = 24 };
+enum { ARNOLDI_K = 40 };
 
-int whirl_torque_stability(whirl_rod *rod, double omega, const double *y, double *lead)
+/* w = T v for the shift-invert operator T = -A^{-1} B (v, w of length m). */
+typedef void (*shift_invert_fn)(void *ctx, const double *v, double *w);
+
+/* The slow end of the spectrum of -A^{-1} B by Arnoldi iteration
+ * (ARNOLDI_K vectors from a fixed start, modified Gram-Schmidt twice, LAPACK
+ * dgeev on the Hessenberg matrix).  Eigenvalues lambda = 1/nu of the Ritz
+ * values nu.  A Ritz value counts when its residual |h_{k+1,k} s_k| is below
+ * 1e-8 |nu| and |nu| is within 1e3 of the largest: the slow end, where a
+ * fold's or a precession's eigenvalue crosses zero; the fast end is where
+ * the infinite eigenvalues of the constraints, perturbed by rounding, show.
+ * *lead gets the largest Re lambda counted (-HUGE_VAL if none), *lead_im its
+ * imaginary part.  Returns 0, or -1 when out of memory or dgeev fails. */
+static int slow_spectrum(int m, shift_invert_fn op, void *ctx, double *lead, double *lead_im)
 {
-  const int n = whirl_rod_size(rod), bw = whirl_rod_bandwidth(rod), m = n + 1;
   const int k = ARNOLDI_K < m ? ARNOLDI_K : m;
-  whirl_bordered *a = whirl_bordered_alloc(n, bw, bw);
-  whirl_band *b = whirl_band_alloc(n, bw, bw);
-  double *yp = calloc((size_t)n, sizeof *yp), *r0 = malloc((size_t)n * sizeof *r0);
-  double *r1 = malloc((size_t)n * sizeof *r1), *gyp = malloc((size_t)n * sizeof *gyp);
-  double *v = calloc((size_t)(k + 1) * (size_t)m, sizeof *v), *w = malloc((size_t)m * sizeof *w);
-  double *h = calloc((size_t)(k + 1) * (size_t)k, sizeof *h), wr[ARNOLDI_K], wi[ARNOLDI_K];
+  double *v = calloc((size_t)(k + 1) * (size_t)m, sizeof *v);
+  double *h = calloc((size_t)(k + 1) * (size_t)k, sizeof *h);
+  double wr[ARNOLDI_K], wi[ARNOLDI_K];
+  static_assert(ARNOLDI_K <= 64, "the Hessenberg matrices live on the stack");
+  double hh[ARNOLDI_K * ARNOLDI_K], vr[ARNOLDI_K * ARNOLDI_K];
   int result = -1;
-  if (!a || !b || !yp || !r0 || !r1 || !gyp || !v || !w || !h) {
+  if (v == NULL || h == NULL) {
     goto done;
   }
-  /* A = [R_y R_Omega; g_y g_Omega], B = [R_ydot 0; g_ydot 0] */
-  whirl_rod_jacobian(rod, omega, 1, y, yp, b);
-  whirl_rod_jacobian(rod, omega, 0, y, yp, a->a);
-  for (int j = 0; j < n; j++) {
-    const int i0 = j - bw > 0 ? j - bw : 0, i1 = j + bw < n - 1 ? j + bw : n - 1;
-    for (int i = i0; i <= i1; i++) {
-      *whirl_band_at(b, i, j) -= *whirl_band_at(a->a, i, j);
-    }
-  }
-  whirl_rod_residual(rod, omega + 1, y, yp, r1);
-  whirl_rod_residual(rod, omega, y, yp, r0);
-  for (int i = 0; i < n; i++) {
-    a->c[i] = r1[i] - r0[i];
-  }
-  whirl_rod_axial_torque(rod, omega, y, yp, a->d, gyp, &a->e);
-  if (whirl_bordered_factor(a) != WHIRL_OK) {
-    goto done;
-  }
-  /* Arnoldi on T = -A^{-1} B, modified Gram-Schmidt twice */
   double nrm = 0;
   for (int i = 0; i < m; i++) {
     v[i] = sin(1.37 * i + 0.41) + 0.5;
@@ -359,15 +351,8 @@ int whirl_torque_stability(whirl_rod *rod, double omega, const double *y, double
   }
   int kk = k;
   for (int j = 0; j < k; j++) {
-    const double *vj = v + (size_t)j * (size_t)m;
-    whirl_band_mult(b, vj, w);
-    double gv = 0;
-    for (int i = 0; i < n; i++) {
-      gv += gyp[i] * vj[i];
-      w[i] = -w[i];
-    }
-    w[n] = -gv;
-    whirl_bordered_solve(a, w);
+    double *w = v + (size_t)(j + 1) * (size_t)m;
+    op(ctx, v + (size_t)j * (size_t)m, w);
     for (int pass = 0; pass < 2; pass++) {
       for (int i = 0; i <= j; i++) {
         const double *vi = v + (size_t)i * (size_t)m;
@@ -391,15 +376,10 @@ int whirl_torque_stability(whirl_rod *rod, double omega, const double *y, double
       kk = j + 1;
       break;
     }
-    double *vn = v + (size_t)(j + 1) * (size_t)m;
     for (int q = 0; q < m; q++) {
-      vn[q] = w[q] / wn;
+      w[q] /= wn;
     }
   }
-  /* eigenvalues nu of the kk x kk Hessenberg matrix, lambda = 1/nu; a Ritz
-   * value counts when its residual |h_{k+1,k} s_k| is below 1e-8 |nu| (the
-   * unconverged ones, near nu = 0, stand for fast or infinite lambda) */
-  double hh[ARNOLDI_K * ARNOLDI_K], vr[ARNOLDI_K * ARNOLDI_K];
   for (int i = 0; i < kk; i++) {
     for (int j = 0; j < kk; j++) {
       hh[i * kk + j] = h[i * k + j];
@@ -409,7 +389,7 @@ int whirl_torque_stability(whirl_rod *rod, double omega, const double *y, double
     goto done;
   }
   const double beta = h[kk * k + kk - 1];
-  double best = -HUGE_VAL, numax = 0;
+  double best = -HUGE_VAL, best_im = 0, numax = 0;
   for (int i = 0; i < kk; i++) {
     numax = fmax(numax, hypot(wr[i], wi[i]));
   }
@@ -429,15 +409,94 @@ int whirl_torque_stability(whirl_rod *rod, double omega, const double *y, double
       last = hypot(vr[(kk - 1) * kk + c0], vr[(kk - 1) * kk + c0 + 1]);
     }
     const double mod = hypot(wr[i], wi[i]), resid = fabs(beta) * last / sqrt(nv);
-    /* only the slow end of the spectrum, |lambda| within 1e3 of the slowest:
-     * there the folds' eigenvalue crosses zero; the fast end is where the
-     * infinite eigenvalues of the constraints, perturbed by rounding, show */
     if (mod > 1e-3 * numax && (kk < k || resid <= 1e-8 * mod)) {
-      best = fmax(best, wr[i] / (mod * mod)); /* Re(1/nu) */
+      const double re = wr[i] / (mod * mod); /* Re(1/nu) */
+      if (re > best) {
+        best = re;
+        best_im = fabs(wi[i]) / (mod * mod);
+      }
     }
   }
   *lead = best;
-  result = best < 0;
+  *lead_im = best_im;
+  result = 0;
+done:
+  free(v);
+  free(h);
+  return result;
+}
+
+/* B = R_ydot = J(cj = 1) - J(cj = 0) in place of jac1, given jac0 = J(0). */
+static void rate_part(whirl_band *jac1, whirl_band *jac0, int n, int bw)
+{
+  for (int j = 0; j < n; j++) {
+    const int i0 = j - bw > 0 ? j - bw : 0, i1 = j + bw < n - 1 ? j + bw : n - 1;
+    for (int i = i0; i <= i1; i++) {
+      *whirl_band_at(jac1, i, j) -= *whirl_band_at(jac0, i, j);
+    }
+  }
+}
+
+typedef struct {
+  int n;
+  whirl_bordered *a; /* torque control: [R_y R_Omega; g_y g_Omega] */
+  whirl_band *lu;    /* prescribed rate: R_y, factored */
+  whirl_band *b;     /* R_ydot */
+  const double *gyp; /* torque control: g_ydot */
+} si_ctx;
+
+static void torque_op(void *ctx, const double *v, double *w)
+{
+  const si_ctx *c = ctx;
+  whirl_band_mult(c->b, v, w);
+  double gv = 0;
+  for (int i = 0; i < c->n; i++) {
+    gv += c->gyp[i] * v[i];
+    w[i] = -w[i];
+  }
+  w[c->n] = -gv;
+  whirl_bordered_solve(c->a, w);
+}
+
+static void rate_op(void *ctx, const double *v, double *w)
+{
+  const si_ctx *c = ctx;
+  whirl_band_mult(c->b, v, w);
+  for (int i = 0; i < c->n; i++) {
+    w[i] = -w[i];
+  }
+  whirl_band_solve(c->lu, w);
+}
+
+int whirl_torque_stability(whirl_rod *rod, double omega, const double *y, double *lead)
+{
+  const int n = whirl_rod_size(rod), bw = whirl_rod_bandwidth(rod);
+  whirl_bordered *a = whirl_bordered_alloc(n, bw, bw);
+  whirl_band *b = whirl_band_alloc(n, bw, bw);
+  double *yp = calloc((size_t)n, sizeof *yp), *r0 = malloc((size_t)n * sizeof *r0);
+  double *r1 = malloc((size_t)n * sizeof *r1), *gyp = malloc((size_t)n * sizeof *gyp);
+  int result = -1;
+  double im;
+  if (!a || !b || !yp || !r0 || !r1 || !gyp) {
+    goto done;
+  }
+  /* A = [R_y R_Omega; g_y g_Omega], B = [R_ydot 0; g_ydot 0] */
+  whirl_rod_jacobian(rod, omega, 1, y, yp, b);
+  whirl_rod_jacobian(rod, omega, 0, y, yp, a->a);
+  rate_part(b, a->a, n, bw);
+  whirl_rod_residual(rod, omega + 1, y, yp, r1);
+  whirl_rod_residual(rod, omega, y, yp, r0);
+  for (int i = 0; i < n; i++) {
+    a->c[i] = r1[i] - r0[i];
+  }
+  whirl_rod_axial_torque(rod, omega, y, yp, a->d, gyp, &a->e);
+  if (whirl_bordered_factor(a) != WHIRL_OK) {
+    goto done;
+  }
+  si_ctx c = {n, a, NULL, b, gyp};
+  if (slow_spectrum(n + 1, torque_op, &c, lead, &im) == 0) {
+    result = *lead < 0;
+  }
 done:
   whirl_bordered_free(a);
   whirl_band_free(b);
@@ -445,8 +504,36 @@ done:
   free(r0);
   free(r1);
   free(gyp);
-  free(v);
-  free(w);
-  free(h);
+  return result;
+}
+
+int whirl_rate_stability(whirl_rod *rod, double omega, const double *y, double *lead,
+                         double *lead_im)
+{
+  const int n = whirl_rod_size(rod), bw = whirl_rod_bandwidth(rod);
+  whirl_band *a = whirl_band_alloc(n, bw, bw), *b = whirl_band_alloc(n, bw, bw);
+  double *yp = calloc((size_t)n, sizeof *yp);
+  int result = -1;
+  double im = 0;
+  if (!a || !b || !yp) {
+    goto done;
+  }
+  whirl_rod_jacobian(rod, omega, 1, y, yp, b);
+  whirl_rod_jacobian(rod, omega, 0, y, yp, a);
+  rate_part(b, a, n, bw);
+  if (whirl_band_factor(a) != WHIRL_OK) {
+    goto done;
+  }
+  si_ctx c = {n, NULL, a, b, NULL};
+  if (slow_spectrum(n, rate_op, &c, lead, &im) == 0) {
+    result = *lead < 0;
+    if (lead_im) {
+      *lead_im = im;
+    }
+  }
+done:
+  whirl_band_free(a);
+  whirl_band_free(b);
+  free(yp);
   return result;
 }

@@ -10,29 +10,49 @@
 #include "whirl/error.h"
 #include "whirl/newton.h"
 
-double whirl_dyn_rate(const whirl_dyn_config *c, double t)
+/* The schedule's factor f(t). */
+static double factor(const whirl_dyn_config *c, double t)
 {
   const int n = c->nsched;
   if (n == 0) {
-    return c->sp;
+    return 1;
   }
   if (t <= c->sched_t[0]) {
-    return c->sp * c->sched_f[0];
+    return c->sched_f[0];
   }
   for (int k = 1; k < n; k++) {
     if (t <= c->sched_t[k]) {
       const double a = (t - c->sched_t[k - 1]) / (c->sched_t[k] - c->sched_t[k - 1]);
-      return c->sp * (c->sched_f[k - 1] + a * (c->sched_f[k] - c->sched_f[k - 1]));
+      return c->sched_f[k - 1] + a * (c->sched_f[k] - c->sched_f[k - 1]);
     }
   }
-  return c->sp * c->sched_f[n - 1];
+  return c->sched_f[n - 1];
+}
+
+double whirl_dyn_rate(const whirl_dyn_config *c, double t)
+{
+  return c->pin ? c->sp : c->sp * factor(c, t);
+}
+
+double whirl_dyn_couple(const whirl_dyn_config *c, double t)
+{
+  return c->pin ? c->txy * factor(c, t) : 0;
+}
+
+/* The pin's couple at t into the rod (nothing without a pin). */
+static void set_couple(whirl_rod *rod, const whirl_dyn_config *c, double t)
+{
+  if (c->pin) {
+    const double m[3] = {whirl_dyn_couple(c, t), 0, 0};
+    whirl_rod_set_pin(rod, m);
+  }
 }
 
 /* The integral of the piecewise-linear rate, exactly (trapezoids). */
 double whirl_dyn_angle(const whirl_dyn_config *c, double t)
 {
   const int n = c->nsched;
-  if (n == 0) {
+  if (n == 0 || c->pin) {
     return c->sp * t;
   }
   double phi = 0, a = 0;
@@ -99,6 +119,7 @@ typedef struct {
 static int dae_res(void *ctx, double t, const double *y, const double *yp, double *r)
 {
   dae_ctx *d = ctx;
+  set_couple(d->rod, d->c, t);
   return whirl_rod_residual(d->rod, whirl_dyn_rate(d->c, t), y, yp, r);
 }
 
@@ -116,6 +137,7 @@ static int dae_jac(void *ctx, double t, double cj, const double *y, const double
                    whirl_band *jac)
 {
   dae_ctx *d = ctx;
+  set_couple(d->rod, d->c, t);
   return whirl_rod_jacobian(d->rod, whirl_dyn_rate(d->c, t), cj, y, yp, jac);
 }
 
@@ -146,6 +168,7 @@ static double next_stop(const whirl_dyn_config *c, double t)
 static int emit(whirl_dyn_output out, void *ctx, whirl_rod *rod, const whirl_dyn_config *c,
                 double t, const double *y, const double *yp, whirl_dyn_stats *s)
 {
+  set_couple(rod, c, t);
   whirl_dyn_frame f = {t, whirl_dyn_angle(c, t), whirl_dyn_rate(c, t), y, yp,
                        whirl_rod_drift(rod, y)};
   s->max_drift = fmax(s->max_drift, f.drift);
@@ -165,6 +188,7 @@ int whirl_dyn_run(whirl_rod *rod, const whirl_dyn_config *c, double *y, whirl_dy
     WHIRL_FAIL(WHIRL_ENOMEM, "dynamics: no memory for %d unknowns", n);
   }
   whirl_rod_ids(rod, id);
+  set_couple(rod, c, c->t_start);
   if ((st = whirl_dyn_consistent(rod, whirl_dyn_rate(c, c->t_start), y, yp)) != WHIRL_OK) {
     free(yp);
     free(id);

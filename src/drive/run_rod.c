@@ -12,6 +12,7 @@
 #include "whirl/h5.h"
 #include "whirl/output.h"
 #include "whirl/run.h"
+#include "whirl/steady.h"
 #include "whirl/torque.h"
 #include "whirl/xdmf.h"
 
@@ -21,13 +22,14 @@ typedef struct {
   const whirl_dyn_config *cfg;
   int nodes, segments, n, cap;
   double tau;
-  double *time, *r, *tension, *twist, *obs[5], *angle, *rate, *drift, *torque;
+  double *time, *r, *tension, *twist, *obs[5], *angle, *rate, *drift, *torque, *tilt;
   int has_twist;
   double *x; /* one frame's positions, rotating frame */
   whirl_progress_fn progress;
   void *pctx;
   double applied;   /* the applied torque of the frame being collected */
   int torque_mode;  /* actuation B: /series/torque is written */
+  int pin_mode;     /* actuation A: /series/torque (the amplitude) and /series/tilt */
   double wall0;
   int oom;
   int stopped; /* the progress callback asked to stop */
@@ -72,7 +74,7 @@ static int reserve(frames *fr)
   int ok = grow(&fr->time, cap) && grow(&fr->r, cap * (size_t)fr->nodes * 3) &&
            grow(&fr->tension, cap * (size_t)fr->segments) && grow(&fr->angle, cap) &&
            grow(&fr->rate, cap) && grow(&fr->drift, cap) && grow(&fr->torque, cap) &&
-           (!fr->has_twist || grow(&fr->twist, cap * (size_t)fr->segments));
+           grow(&fr->tilt, cap) && (!fr->has_twist || grow(&fr->twist, cap * (size_t)fr->segments));
   for (int k = 0; k < 5 && ok; k++) {
     ok = grow(&fr->obs[k], cap);
   }
@@ -113,7 +115,8 @@ static int collect(void *ctx, const whirl_dyn_frame *f)
   fr->angle[k] = f->phi;
   fr->rate[k] = f->omega / fr->tau;
   fr->drift[k] = f->drift;
-  fr->torque[k] = fr->applied;
+  fr->torque[k] = fr->pin_mode ? whirl_dyn_couple(fr->cfg, f->t) : fr->applied;
+  fr->tilt[k] = fr->pin_mode ? whirl_rod_base_tilt(fr->rod, f->y) : 0;
   if (fr->h != NULL && (k == 0 || fr->n - (fr->flushed - fr->base) >= CKPT_FRAMES ||
                         now() - fr->last_ckpt >= CKPT_WALL)) {
     if (checkpoint(fr, f->y, f->t) != WHIRL_OK) {
@@ -141,6 +144,7 @@ static void frames_free(frames *fr)
   free(fr->rate);
   free(fr->drift);
   free(fr->torque);
+  free(fr->tilt);
   free(fr->x);
   for (int k = 0; k < 5; k++) {
     free(fr->obs[k]);
@@ -177,6 +181,13 @@ static int append_series(frames *fr)
   if (fr->torque_mode &&
       (st = whirl_h5_append(h, "/series/torque", 1, NULL, fr->torque + k, m, "kappa/L",
                             "axial torque applied to the crank (actuation B)"))) {
+    return st;
+  }
+  if (fr->pin_mode &&
+      ((st = whirl_h5_append(h, "/series/torque", 1, NULL, fr->torque + k, m, "kappa/L",
+                             "amplitude T_xy of the transverse torques on the pin (actuation A)")) ||
+       (st = whirl_h5_append(h, "/series/tilt", 1, NULL, fr->tilt + k, m, "rad",
+                             "tilt from z of the tangent at the pin (actuation A)")))) {
     return st;
   }
   if (fr->has_twist &&
@@ -388,6 +399,27 @@ static int resume_from(const char *out_path, frames *fr, double *y, int n, whirl
   return whirl_h5_attr_int(fr->h, "/", "complete", 0);
 }
 
+/* Actuation A from its steady state: the pinned rod under the couple of t = 0. */
+static int pinned_steady(const whirl_rod_params *rp, const whirl_dyn_config *cfg, double *y, int n)
+{
+  whirl_steady *sd = whirl_steady_alloc(rp);
+  if (sd == NULL) {
+    WHIRL_FAIL(WHIRL_ENOMEM, "run: no memory for the steady state");
+  }
+  const double m[3] = {whirl_dyn_couple(cfg, 0), 0, 0};
+  whirl_rod_set_pin(whirl_steady_rod(sd), m);
+  int st = whirl_steady_pinned(sd, cfg->sp, m);
+  if (st == WHIRL_OK) {
+    memcpy(y, whirl_steady_state(sd), (size_t)n * sizeof *y);
+  } else {
+    char why[768];
+    snprintf(why, sizeof why, "%s", whirl_error_message());
+    st = whirl_error_set(st, "run: drive.start = steady: %s", why);
+  }
+  whirl_steady_free(sd);
+  return st;
+}
+
 static int run_rod(const whirl_scene *sc, const char *out_path, const char *command,
                    whirl_progress_fn progress, void *progress_ctx, whirl_run_result *res,
                    int resume)
@@ -416,6 +448,11 @@ static int run_rod(const whirl_scene *sc, const char *out_path, const char *comm
   fr.pctx = progress_ctx;
   fr.wall0 = now();
   fr.torque_mode = sc->drive == WHIRL_DRIVE_AXIAL_TORQUE;
+  fr.pin_mode = sc->drive == WHIRL_DRIVE_TRANSVERSE_TORQUE;
+  if (fr.pin_mode) {
+    cfg.pin = 1;
+    cfg.txy = sc->txy != 0 ? sc->txy : sc->torque / p->torque_scale;
+  }
   fr.x = malloc(3 * (size_t)fr.nodes * sizeof *fr.x);
   int st = WHIRL_OK;
   if (rod == NULL || y == NULL || fr.x == NULL) {
@@ -428,8 +465,11 @@ static int run_rod(const whirl_scene *sc, const char *out_path, const char *comm
       st = resume_from(out_path, &fr, y, n, &cfg);
     }
   } else {
-    whirl_rod_straight(rod, y);
-    if (out_path != NULL) {
+    whirl_rod_straight(rod, y); /* the pinned rod: along z (psi = 0) */
+    if (fr.pin_mode && sc->start == 1) {
+      st = pinned_steady(&rp, &cfg, y, n);
+    }
+    if (st == WHIRL_OK && out_path != NULL) {
       st = open_rod(sc, out_path, command, &fr);
     }
   }

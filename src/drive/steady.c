@@ -145,3 +145,48 @@ void whirl_steady_observables(whirl_steady *st, whirl_observables *obs)
 {
   whirl_rod_observables(st->rod, st->sp, st->y, st->yp, obs);
 }
+
+int whirl_steady_pinned(whirl_steady *st, double sp, const double m[3])
+{
+  if (!(sp > 0 && isfinite(sp)) || !(isfinite(m[0]) && isfinite(m[1]) && isfinite(m[2]))) {
+    WHIRL_FAIL(WHIRL_EINVAL, "steady: Sp = %g and the couple must be finite, Sp > 0", sp);
+  }
+  /* the pinned rod at rest stands along z: x_i = x_0 + s_i e_z */
+  whirl_rod_straight(st->rod, st->y);
+  const int nb = whirl_rod_block(st->rod), nn = st->n / nb;
+  double x0[3]; /* the anchor: the straight rod's nodes are x_0 + s_i t_0 */
+  for (int d = 0; d < 3; d++) {
+    x0[d] = 2 * st->y[d] - st->y[nb + d];
+  }
+  for (int b = 0; b < nn; b++) {
+    double *x = st->y + nb * b;
+    x[0] = x0[0];
+    x[1] = x0[1];
+    x[2] = x0[2] + (double)(b + 1) / nn;
+    x[3] = 0;
+  }
+  st->sp = sp;
+  /* the couple from 0 to m in fractions a: Newton from the last state,
+   * the step quartered when a solve fails and grown by 1.5 after success */
+  double a = 0, h = 1;
+  while (a < 1) {
+    const double next = fmin(1.0, a + h);
+    const double mk[3] = {next * m[0], next * m[1], next * m[2]};
+    whirl_rod_set_pin(st->rod, mk);
+    if (solve_at(st, sp) == WHIRL_OK) {
+      a = next;
+      h *= 1.5;
+      continue;
+    }
+    h /= 4;
+    if (h < 1e-4) {
+      const double ma[3] = {a * m[0], a * m[1], a * m[2]};
+      whirl_rod_set_pin(st->rod, ma);
+      WHIRL_FAIL(WHIRL_ENUMERIC,
+                 "steady: no pinned state at Sp = %.6g beyond %.4g of the couple (max residual "
+                 "%.3g); the rod may tilt too far for a steady rotation",
+                 sp, a, st->total.residual);
+    }
+  }
+  return WHIRL_OK;
+}

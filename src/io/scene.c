@@ -24,7 +24,7 @@
 
 /* ---- the table of keys ------------------------------------------------ */
 
-typedef enum { K_REAL, K_INT, K_BOOL, K_MODEL, K_DRIVE, K_TEXT } key_kind;
+typedef enum { K_REAL, K_INT, K_BOOL, K_MODEL, K_DRIVE, K_START, K_TEXT } key_kind;
 
 enum { LO_OPEN = 1, HI_OPEN = 2, NONZERO = 4 }; /* key_def.bounds */
 
@@ -70,6 +70,8 @@ static const key_def keys[] = {
     {"drive.schedule", K_TEXT, SC(schedule), NOFLAG, 1, 0, 0, 0, ""},
     {"drive.torque", K_REAL, SC(torque), NOFLAG, 1, 0, 0, NONZERO, "N m"},
     {"drive.tz", K_REAL, SC(tz), NOFLAG, 1, 0, 0, NONZERO, ""},
+    {"drive.txy", K_REAL, SC(txy), NOFLAG, 1, 0, INF, LO_OPEN, ""},
+    {"drive.start", K_START, SC(start), NOFLAG, 1, 0, 0, 0, ""},
     {"numerics.model", K_MODEL, SC(model), NOFLAG, 1, 0, 0, 0, ""},
     {"numerics.rtol", K_REAL, SC(rtol), NOFLAG, 1, 0, 0.1, LO_OPEN, ""},
     {"numerics.atol", K_REAL, SC(atol), NOFLAG, 1, 0, INF, LO_OPEN, ""},
@@ -90,6 +92,7 @@ static const char *const sections[] = {"rod", "fluid", "drive", "numerics", "out
 
 static const char *const model_names[] = {"linear", "rod", NULL};
 static const char *const drive_names[] = {"speed", "axial_torque", "transverse_torque", NULL};
+static const char *const start_names[] = {"rest", "steady", NULL};
 static const char *const bool_names[] = {"false", "true", "no", "yes", "off", "on", "0", "1",
                                          NULL}; /* even index: false */
 
@@ -354,6 +357,7 @@ static int set_choice(whirl_scene *sc, const key_def *k, const char *v, const sc
 {
   const char *const *names = k->kind == K_BOOL    ? bool_names
                              : k->kind == K_MODEL ? model_names
+                             : k->kind == K_START ? start_names
                                                   : drive_names;
   int i = name_index(names, v);
   if (i < 0) {
@@ -363,6 +367,8 @@ static int set_choice(whirl_scene *sc, const key_def *k, const char *v, const sc
     *(int *)field(sc, k->off) = i % 2;
   } else if (k->kind == K_MODEL) {
     sc->model = (whirl_model)i;
+  } else if (k->kind == K_START) {
+    sc->start = i;
   } else {
     sc->drive = (whirl_drive)i;
   }
@@ -724,9 +730,35 @@ static int check_required(const whirl_scene *sc)
   for (i = 0; i < NSPEED; i++) {
     nspeed += whirl_scene_find(sc, speed_keys[i]) != NULL ? 1u : 0u;
   }
-  if (nspeed == 0 && sc->drive == WHIRL_DRIVE_SPEED) {
+  if (nspeed == 0 && sc->drive != WHIRL_DRIVE_AXIAL_TORQUE) {
     return fail_key(sc, "drive.rpm",
                     "required key missing (give one of drive.rpm, drive.omega, drive.sp)");
+  }
+  return WHIRL_OK;
+}
+
+/* Actuation A: a pin under the transverse torques; what it excludes. */
+static int check_transverse(const whirl_scene *sc)
+{
+  const int namp = (whirl_scene_find(sc, "drive.torque") != NULL) +
+                   (whirl_scene_find(sc, "drive.txy") != NULL);
+  if (sc->model != WHIRL_MODEL_ROD) {
+    return fail_key(sc, "drive.mode", "'transverse_torque' needs numerics.model = rod");
+  }
+  if (sc->twist) {
+    return fail_key(sc, "rod.twist", "the pin of transverse_torque has no twist yet (rod.twist = 0)");
+  }
+  if (whirl_scene_find(sc, "drive.psi") != NULL) {
+    return fail_key(sc, "drive.psi",
+                    "not with drive.mode = transverse_torque: the tilt results from the torques");
+  }
+  if (whirl_scene_find(sc, "drive.tz") != NULL) {
+    return fail_key(sc, "drive.tz", "needs drive.mode = axial_torque");
+  }
+  if (namp != 1) {
+    return fail_key(sc, namp ? later_of(sc, "drive.txy", "drive.torque") : "drive.torque",
+                    namp ? "give only one of drive.torque, drive.txy"
+                         : "required key missing with drive.mode = transverse_torque (or drive.txy)");
   }
   return WHIRL_OK;
 }
@@ -735,12 +767,22 @@ static int check_drive(const whirl_scene *sc)
 {
   int last = -1, prev = -1;
   size_t i;
-  if (sc->drive == WHIRL_DRIVE_TRANSVERSE_TORQUE) {
-    return fail_key(sc, "drive.mode", "'%s' is not implemented yet", drive_names[sc->drive]);
+  if (sc->drive != WHIRL_DRIVE_TRANSVERSE_TORQUE) {
+    if (whirl_scene_find(sc, "drive.txy") != NULL) {
+      return fail_key(sc, "drive.txy", "needs drive.mode = transverse_torque");
+    }
+    if (whirl_scene_find(sc, "drive.start") != NULL) {
+      return fail_key(sc, "drive.start", "needs drive.mode = transverse_torque");
+    }
   }
   const int ntorque = (whirl_scene_find(sc, "drive.torque") != NULL) +
                       (whirl_scene_find(sc, "drive.tz") != NULL);
-  if (sc->drive == WHIRL_DRIVE_AXIAL_TORQUE) {
+  if (sc->drive == WHIRL_DRIVE_TRANSVERSE_TORQUE) {
+    int st = check_transverse(sc);
+    if (st != WHIRL_OK) {
+      return st;
+    }
+  } else if (sc->drive == WHIRL_DRIVE_AXIAL_TORQUE) {
     if (sc->model != WHIRL_MODEL_ROD) {
       return fail_key(sc, "drive.mode", "'axial_torque' needs numerics.model = rod");
     }
@@ -750,8 +792,9 @@ static int check_drive(const whirl_scene *sc)
                               : "required key missing with drive.mode = axial_torque (or drive.tz)");
     }
   } else if (ntorque > 0) {
-    return fail_key(sc, whirl_scene_find(sc, "drive.tz") ? "drive.tz" : "drive.torque",
-                    "needs drive.mode = axial_torque");
+    return whirl_scene_find(sc, "drive.tz")
+               ? fail_key(sc, "drive.tz", "needs drive.mode = axial_torque")
+               : fail_key(sc, "drive.torque", "needs drive.mode = axial_torque or transverse_torque");
   }
   for (i = 0; i < NSPEED; i++) {
     int r = record_index(sc, speed_keys[i]);
@@ -929,6 +972,9 @@ int whirl_scene_finish(whirl_scene *sc)
       whirl_scene_find(sc, "drive.omega") == NULL && whirl_scene_find(sc, "drive.sp") == NULL) {
     sc->phys.omega = 0; /* the crank starts from rest */
     sc->phys.sp_given = 0;
+  }
+  if (sc->drive == WHIRL_DRIVE_TRANSVERSE_TORQUE) {
+    sc->phys.psi = 0; /* the pinned rod at rest stands along z */
   }
   return derive(sc);
 }
