@@ -35,6 +35,18 @@ paste "$TMPD/a1" "$OUT" | awk -F'\t' 'NR > 1 { if ($7 < 0.998 || $7 > 1.0001) ex
 expect "actuation A at 15 deg" 0 $BIN steady --actuation A --no-twist --psi 15 --sp 0.1:1e4:9 --segments 100
 awk -F'\t' 'NR > 2 && ($2 <= f || $8 <= t) { exit 1 } NR > 1 { f = $2; t = $8; q = $2 / ($8 * $8); if (q < 0.04 || q > 0.07) exit 1 }' "$OUT" \
   && ok "actuation A: Fz rises monotonically, Fz/Txy^2 in [0.04, 0.07] (nearly quadratic)" || bad "actuation A law" "$(cat "$OUT")"
+# against the amplitude at one Sp: unstable small tilts (the precession grows),
+# stable large ones, one change of stability (docs/model.md: T_c = 2.06 at
+# Sp 10, N 100, L/a 100)
+expect "actuation A against T_xy" 0 $BIN steady --actuation A --no-twist --sp 10 --txy 0.1:10:9 --segments 100
+awk -F'\t' 'NR > 1 { s = s $11 } END { exit !(s == "000000111") }' "$OUT" \
+  && ok "actuation A: stable only above T_c (between 1.78 and 3.16)" || bad "actuation A stability" "$(cat "$OUT")"
+awk -F'\t' 'NR > 1 && $11 == 0 && $9 <= 0 { exit 1 } NR > 1 && $11 == 1 && $9 >= 0 { exit 1 }' "$OUT" \
+  && ok "actuation A: growth > 0 exactly where unstable" || bad "growth sign" "$(cat "$OUT")"
+expect "--txy without A" 2 $BIN steady --no-twist --sp 10 --txy 0.1:1:3
+grep_err "names --txy" '^whirl steady: --txy: needs --actuation A'
+expect "--txy with an Sp range" 2 $BIN steady --actuation A --no-twist --sp 1:10:3 --txy 0.1:1:3
+grep_err "one Sp" '^whirl steady: --txy: needs one --sp value'
 expect "actuation A needs --no-twist" 2 $BIN steady --actuation A --sp 1:10:2
 expect "unknown actuation" 2 $BIN steady --actuation B --no-twist --sp 1:10:2
 

@@ -54,8 +54,8 @@ grep_err "names drive.psi" 'drive.psi: not with drive.mode = transverse_torque'
 
 # actuation A: from its steady state (a fixed point: it stays, to the solver's
 # tolerance, although unstable), and from rest to a stable large-tilt state
-expect "actuation A from steady" 0 $BIN run scenes/actA-sp10.ini -o "$TMPD/a.h5" --set numerics.t_end=3000
-expect "actuation A from rest, T 3" 0 $BIN run scenes/actA-sp10.ini -o "$TMPD/a3.h5" --set drive.start=rest \
+expect "actuation A from steady" 0 $BIN run scenes/actA-sp10.ini -o "$TMPD/a.h5" --set drive.start=steady --set numerics.t_end=3000
+expect "actuation A from rest, T 3" 0 $BIN run scenes/actA-sp10.ini -o "$TMPD/a3.h5" --set numerics.t_end=30000 \
   --set drive.txy=3 --set numerics.steady_tol=1e-7 --set numerics.rtol=1e-9
 grep -q '^steady=1' "$ERR" && ok "the run from rest at T 3 becomes steady" || bad "T 3 steady" "$(cat "$ERR")"
 /usr/bin/python3 - "$TMPD/a.h5" "$TMPD/a3.h5" <<'PY' && ok "actuation A files: tilt and amplitude series; steady start stays" || bad "actuation A files" "layout or values"

@@ -20,12 +20,71 @@
 #include "whirl/steady.h"
 #include "whirl/tsv.h"
 
+static void print_stats(const whirl_steady *sd)
+{
+  whirl_newton_stats s = whirl_steady_stats(sd);
+  fprintf(stderr, "newton_iterations=%d\njacobians=%d\nresidual_evals=%d\n", s.iterations,
+          s.jacobian_evals, s.residual_evals);
+}
+
+/* Actuation A: the pinned rod under the couple T_xy e_x (rotating frame),
+ * either T_xy = the linear model's amplitude for the tilt psi at each Sp,
+ * or the amplitudes of *txy at one Sp.  Each state comes from the rod at
+ * rest along z by the homotopy of whirl_steady_pinned; then its stability
+ * under the prescribed couple (whirl_rate_stability). */
+static int steady_a(const whirl_rod_params *rp, const cli_problem *pb, const cli_range *txy)
+{
+  whirl_steady *sd = whirl_steady_alloc(rp);
+  if (sd == NULL) {
+    fprintf(stderr, "whirl steady: cannot allocate the rod (N = %d)\n", rp->segments);
+    return 1;
+  }
+  whirl_tsv_observables_header(stdout, "tilt_deg\tTxy_applied\tgrowth\tfrequency\tstable");
+  const int count = txy ? txy->count : pb->sp.count;
+  for (int i = 0; i < count; i++) {
+    const double sp = txy ? pb->sp.min : cli_range_value(&pb->sp, i);
+    double amp;
+    if (txy) {
+      amp = cli_range_value(txy, i);
+    } else {
+      whirl_observables lo;
+      whirl_linear_point(sp, pb->psi, pb->eccentricity, pb->ratio, &lo);
+      amp = lo.txy;
+    }
+    const double m[3] = {amp, 0, 0};
+    whirl_rod *rod = whirl_steady_rod(sd);
+    whirl_rod_set_pin(rod, m);
+    if (whirl_steady_pinned(sd, sp, m) != WHIRL_OK) {
+      fflush(stdout);
+      fprintf(stderr, "whirl steady: %s\n", whirl_error_message());
+      whirl_steady_free(sd);
+      return 1;
+    }
+    whirl_observables o;
+    whirl_steady_observables(sd, &o);
+    double extra[5] = {whirl_rod_base_tilt(rod, whirl_steady_state(sd)) * 180 / M_PI, amp, 0, 0, 0};
+    const int stable = whirl_rate_stability(rod, sp, whirl_steady_state(sd), &extra[2], &extra[3]);
+    if (stable < 0) {
+      fflush(stdout);
+      fprintf(stderr, "whirl steady: the stability at Sp = %g could not be computed\n", sp);
+      whirl_steady_free(sd);
+      return 1;
+    }
+    extra[4] = stable;
+    whirl_tsv_observables_row(stdout, &o, extra, 5);
+  }
+  print_stats(sd);
+  whirl_steady_free(sd);
+  return 0;
+}
+
 int whirl_cmd_steady(int argc, char **argv)
 {
   cli_problem pb;
   int segments = 100, no_twist = 0;
   const char *actuation = "speed";
-  cli_opt opts[CLI_PROBLEM_NOPTS + 3];
+  cli_range txy = {0, 0, 0, 0};
+  cli_opt opts[CLI_PROBLEM_NOPTS + 4];
   cli_problem_init(&pb, opts, "0.1:1e4:50");
   opts[CLI_PROBLEM_NOPTS] = (cli_opt){"--segments", "N", "-", "100",
                                       "segments of the discrete rod", OPT_INT, &segments, 0};
@@ -38,11 +97,16 @@ int whirl_cmd_steady(int argc, char **argv)
                 "needs for --psi (prints the resulting tilt, and the growth rate of the "
                 "precession the pin lets loose: stable = 0 when it grows)",
                 OPT_STRING, &actuation, 0};
+  opts[CLI_PROBLEM_NOPTS + 3] =
+      (cli_opt){"--txy", "MIN:MAX:COUNT", "-", "",
+                "with --actuation A: sweep the amplitude T_xy (over kappa/L, log-spaced) at one "
+                "--sp instead of matching --psi",
+                OPT_RANGE, &txy, 0};
   cli_spec spec = {"steady", "whirl steady [options]",
                    "Steady rotating states of the geometrically exact rod (Newton's method in the\n"
                    "frame turning with the clamp).  Prints Sp, Fz, Tz, Txy, delta, dtheta as TSV,\n"
                    "normalised as in MODEL.md, walking Sp upward.",
-                   opts, CLI_PROBLEM_NOPTS + 3, 0, 0, {0}};
+                   opts, CLI_PROBLEM_NOPTS + 4, 0, 0, {0}};
   int st = cli_parse(&spec, argc, argv);
   if (st != 0) {
     return st == 1 ? 0 : 2;
@@ -65,23 +129,24 @@ int whirl_cmd_steady(int argc, char **argv)
   if (act_a && !no_twist) {
     return cli_bad(&spec, "--actuation", "A needs --no-twist (the pin has no twist yet)");
   }
+  if (txy.parts > 0 && !act_a) {
+    return cli_bad(&spec, "--txy", "needs --actuation A");
+  }
+  if (txy.parts > 0 && (pb.sp.parts != 1 || !(txy.min > 0))) {
+    return cli_bad(&spec, "--txy", "needs one --sp value and amplitudes > 0");
+  }
+  if (act_a) {
+    rp.psi = 0; /* the pinned rod at rest stands along z */
+    return steady_a(&rp, &pb, txy.parts > 0 ? &txy : NULL);
+  }
   whirl_steady *sd = whirl_steady_alloc(&rp);
   if (sd == NULL) {
     fprintf(stderr, "whirl steady: cannot allocate the rod (N = %d)\n", segments);
     return 1;
   }
-  whirl_tsv_observables_header(stdout,
-                               act_a ? "tilt_deg\tTxy_applied\tgrowth\tfrequency\tstable" : NULL);
+  whirl_tsv_observables_header(stdout, NULL);
   for (int i = 0; i < pb.sp.count; i++) {
     whirl_observables o;
-    double extra[5] = {0, 0, 0, 0, 0};
-    if (act_a) { /* the amplitude the linear model needs for the tilt psi */
-      whirl_observables lo;
-      whirl_linear_point(cli_range_value(&pb.sp, i), pb.psi, pb.eccentricity, pb.ratio, &lo);
-      const double m[3] = {0, lo.txy, 0};
-      whirl_rod_set_pin(whirl_steady_rod(sd), m);
-      extra[1] = lo.txy;
-    }
     if ((st = whirl_steady_goto(sd, cli_range_value(&pb.sp, i))) != WHIRL_OK) {
       fflush(stdout);
       fprintf(stderr, "whirl steady: %s\n", whirl_error_message());
@@ -89,23 +154,9 @@ int whirl_cmd_steady(int argc, char **argv)
       return 1;
     }
     whirl_steady_observables(sd, &o);
-    if (act_a) {
-      whirl_rod *rod = whirl_steady_rod(sd);
-      extra[0] = whirl_rod_base_tilt(rod, whirl_steady_state(sd)) * 180 / M_PI;
-      const int stable = whirl_rate_stability(rod, o.sp, whirl_steady_state(sd), &extra[2], &extra[3]);
-      if (stable < 0) {
-        fflush(stdout);
-        fprintf(stderr, "whirl steady: the stability at Sp = %g could not be computed\n", o.sp);
-        whirl_steady_free(sd);
-        return 1;
-      }
-      extra[4] = stable;
-    }
-    whirl_tsv_observables_row(stdout, &o, extra, act_a ? 5 : 0);
+    whirl_tsv_observables_row(stdout, &o, NULL, 0);
   }
-  whirl_newton_stats s = whirl_steady_stats(sd);
-  fprintf(stderr, "newton_iterations=%d\njacobians=%d\nresidual_evals=%d\n", s.iterations,
-          s.jacobian_evals, s.residual_evals);
+  print_stats(sd);
   whirl_steady_free(sd);
   return 0;
 }

@@ -107,8 +107,11 @@ int whirl_output_scene(whirl_h5 *h, const whirl_scene *sc)
                                  : sc->drive == WHIRL_DRIVE_TRANSVERSE_TORQUE ? "transverse_torque"
                                                                               : "speed")) ||
       (st = whirl_h5_attr_double(h, "/params", "step", sc->step)) ||
-      (st = whirl_h5_attr_double(h, "/params", "torque", sc->torque != 0 ? sc->torque
-                                                          : sc->tz * sc->phys.torque_scale))) {
+      (st = whirl_h5_attr_double(h, "/params", "torque",
+                                 sc->torque != 0 ? sc->torque
+                                 : sc->tz != 0   ? sc->tz * sc->phys.torque_scale
+                                                 : sc->txy * sc->phys.torque_scale)) ||
+      (st = whirl_h5_attr_string(h, "/params", "start", sc->start ? "steady" : "rest"))) {
     return st;
   }
   return WHIRL_OK;
