@@ -6,6 +6,7 @@
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 #include <time.h>
 
 #include "whirl/bordered.h"
@@ -13,6 +14,7 @@
 #include "whirl/dynamics.h"
 #include "whirl/params.h"
 #include "whirl/steady.h"
+#include "whirl/torque.h"
 
 static double now(void)
 {
@@ -146,6 +148,40 @@ static void step_costs(double *speed, double *torque)
   whirl_steady_free(st);
 }
 
+/* Whole IDA steps (residuals, Jacobians, factorisations, error tests) per
+ * wall time: from the steady state at Sp = 90 to the one at Sp = 100 over
+ * 1 tau, under the rate 100, and under the torque of the state at 100
+ * (IDA with the bordered solver, whirl_torque_dae_run). */
+static void ida_step_costs(double *speed, double *torque, long *ns, long *nt)
+{
+  whirl_rod_params p = params(100);
+  whirl_steady *a = whirl_steady_alloc(&p), *b = whirl_steady_alloc(&p);
+  whirl_steady_goto(a, 100);
+  whirl_steady_goto(b, 90);
+  whirl_rod *rod = whirl_steady_rod(b);
+  const int n = whirl_rod_size(rod);
+  double *yp = calloc((size_t)n, sizeof *yp), *y = malloc((size_t)n * sizeof *y);
+  whirl_dyn_config c = {.sp = 100, .t_end = 1, .interval = 0.02, .rtol = 1e-6, .atol = 1e-9};
+  whirl_dyn_stats s;
+  memcpy(y, whirl_steady_state(b), (size_t)n * sizeof *y);
+  double t0 = now();
+  whirl_dyn_run(rod, &c, y, NULL, NULL, &s);
+  *speed = (now() - t0) / (double)s.dae.steps;
+  *ns = s.dae.steps;
+  c.sp = whirl_rod_axial_torque(whirl_steady_rod(a), 100, whirl_steady_state(a), yp, NULL, NULL,
+                                NULL);
+  memcpy(y, whirl_steady_state(b), (size_t)n * sizeof *y);
+  double om = 90, phi = 0;
+  t0 = now();
+  whirl_torque_dae_run(rod, &c, y, &om, &phi, NULL, NULL, &s);
+  *torque = (now() - t0) / (double)s.dae.steps;
+  *nt = s.dae.steps;
+  free(yp);
+  free(y);
+  whirl_steady_free(a);
+  whirl_steady_free(b);
+}
+
 int main(void)
 {
   printf("bench\tcase\tvalue\tunit\n");
@@ -183,6 +219,11 @@ int main(void)
   printf("rod_newton_step_speed\tSp=100,N=100\t%.1f\tus\n", 1e6 * cs);
   printf("rod_newton_step_torque\tSp=100,N=100\t%.1f\tus\n", 1e6 * ct);
   printf("rod_torque_over_speed_step\tSp=100,N=100\t%.2f\t-\n", ct / cs);
+  long ns_, nt_;
+  ida_step_costs(&cs, &ct, &ns_, &nt_);
+  printf("rod_ida_step_speed\tSp=90->100,N=100,%ld steps\t%.1f\tus\n", ns_, 1e6 * cs);
+  printf("rod_ida_step_torque\tSp=90->100,N=100,%ld steps\t%.1f\tus\n", nt_, 1e6 * ct);
+  printf("rod_ida_torque_over_speed_step\tSp=90->100,N=100\t%.2f\t-\n", ct / cs);
   twist = 1;
   printf("rod_twist_steady_from_neighbour\tSp=100,psi=15,N=100\t%.3f\tms\n", 1e3 * steady_once(0, 5));
   printf("rod_twist_sweep_100\tSp=0.1..1e4,N=100\t%.3f\ts\n", sweep(1));

@@ -64,6 +64,27 @@ for k in ["Fz", "Tz", "Txy", "delta", "dtheta"]:
 assert np.abs(a["series/r"][:] - b["series/r"][:]).max() < 1e-6
 PY
 expect "resume of a finished file still works" 0 $BIN run --resume "$TMPD/ref.h5"
+
+# the same for a torque-driven run (actuation B by IDA: the crank's rate and
+# angle are in the checkpoint), under a constant torque (a resumed ramp would
+# be compared across the folds' slow passages, which amplify any change)
+TRES="scenes/rampB-0mm.ini --set rod.segments=200 --set output.interval=2 --set drive.schedule=0:0.6"
+expect "uninterrupted torque ramp" 0 $BIN run $TRES -o "$TMPD/tref.h5"
+timeout -s KILL 0.6 $BIN run $TRES -o "$TMPD/tk9.h5" >/dev/null 2>&1
+sleep 0.3
+set -- $(h5_complete "$TMPD/tk9.h5" 2>/dev/null)
+[ "${1:-x}" = 0 ] && [ "${2:-0}" -ge 1 ] && ok "killed torque run's file readable, complete = 0, $2 frames" || bad "killed torque run" "${1:-none} ${2:-}"
+expect "resume the torque run" 0 $BIN run --resume "$TMPD/tk9.h5"
+/usr/bin/python3 - "$TMPD/tref.h5" "$TMPD/tk9.h5" <<'PY' && ok "resumed torque run = uninterrupted (rate 1e-5, positions 1e-5 L)" || bad "torque resume" "differs"
+import sys, h5py, numpy as np
+a, b = h5py.File(sys.argv[1], "r"), h5py.File(sys.argv[2], "r")
+assert b.attrs["complete"] == 1 and a["series/time"].shape == b["series/time"].shape
+# IDA restarts at the checkpoint with two backward-Euler steps of 1e-4 tau
+# (error ~1e-8) and its own step history: the solver's tolerance, rtol 1e-6
+ra, rb = a["series/clamp_rate"][1:], b["series/clamp_rate"][1:]
+assert np.abs(ra - rb).max() <= 1e-5 * np.abs(ra).max(), np.abs(ra - rb).max()
+assert np.abs(a["series/r"][-1] - b["series/r"][-1]).max() < 1e-5
+PY
 expect "resume of a file that is not a run" 2 $BIN run --resume scenes/default.ini
 
 # requests that would exhaust the machine: refused before anything is allocated

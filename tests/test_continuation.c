@@ -12,6 +12,7 @@
 #include "check.h"
 #include "whirl/bordered.h"
 #include "whirl/continuation.h"
+#include "whirl/dynamics.h"
 #include "whirl/error.h"
 #include "whirl/linear.h"
 #include "whirl/params.h"
@@ -81,6 +82,94 @@ TEST(torque_control_finds_the_speed_controlled_state)
   free(yp);
   whirl_steady_free(a);
   whirl_steady_free(b);
+}
+
+/* The same by IDA with the bordered solver (the production integrator),
+ * with and without twist, on and off the axis. */
+TEST(torque_dae_finds_the_speed_controlled_state)
+{
+  const double eccs[2] = {0, 0.02};
+  for (int k = 0; k < 4; k++) {
+    const int tw = k / 2;
+    whirl_rod_params p = {40, tw, ratio, 15 * M_PI / 180, eccs[k % 2], 2.0 / 3.0,
+                          tw ? (log(100.0) + 0.5) / 1e4 : 0};
+    whirl_steady *a = whirl_steady_alloc(&p), *b = whirl_steady_alloc(&p);
+    CHECK(whirl_steady_goto(a, 5.0) == 0 && whirl_steady_goto(b, 4.5) == 0, "steady");
+    whirl_rod *rod = whirl_steady_rod(a);
+    const int n = whirl_rod_size(rod);
+    double *yp = calloc((size_t)n, sizeof *yp);
+    whirl_dyn_config c = {0};
+    c.sp = whirl_rod_axial_torque(rod, 5.0, whirl_steady_state(a), yp, NULL, NULL, NULL);
+    c.t_end = 3;
+    c.interval = 3;
+    c.rtol = 1e-8;
+    c.atol = 1e-11;
+    double *y = whirl_steady_state(b), om = 4.5, phi = 0;
+    whirl_dyn_stats s;
+    CHECK(whirl_torque_dae_run(whirl_steady_rod(b), &c, y, &om, &phi, NULL, NULL, &s) == 0,
+          "run: %s", whirl_error_message());
+    /* the slowest mode decays as exp(-10 t): e^-30, below IDA's 1e-8 */
+    CHECK_CLOSE(om, 5.0, 1e-8, 0);
+    double worst = 0;
+    for (int i = 0; i < n; i++) {
+      worst = fmax(worst, fabs(y[i] - whirl_steady_state(a)[i]));
+    }
+    CHECK(worst < 1e-7, "twist %d, E %g: state differs by %g", tw, eccs[k % 2], worst);
+    printf("  measured: twist %d, E %g: rate %.12g, state within %.2g, %ld IDA steps\n", tw,
+           eccs[k % 2], om, worst, s.dae.steps);
+    free(yp);
+    whirl_steady_free(a);
+    whirl_steady_free(b);
+  }
+}
+
+/* IDA against the independent backward-Euler integrator: a torque ramp of
+ * 50 %/tau from the balanced state at Sp 9 (no initial layer), the rate at
+ * t = 0.3.  Euler at h = 2e-3 .. 5e-4 is first order (the differences halve);
+ * extrapolated twice (Richardson, h and h^2 terms removed) its error is
+ * O(h^3) ~ 1e-7 relative, and IDA at rtol 1e-10 is converged to 1e-9. */
+TEST(torque_dae_against_backward_euler)
+{
+  whirl_rod_params p = {30, 0, ratio, 15 * M_PI / 180, 0, 0, 0};
+  whirl_steady *st = whirl_steady_alloc(&p);
+  CHECK(whirl_steady_goto(st, 9.0) == 0, "steady");
+  whirl_rod *rod = whirl_steady_rod(st);
+  const int n = whirl_rod_size(rod);
+  double *yp = calloc((size_t)n, sizeof *yp), *y = malloc((size_t)n * sizeof *y);
+  const double *y0 = whirl_steady_state(st), te = 0.3;
+  const double t0 = whirl_rod_axial_torque(rod, 9.0, y0, yp, NULL, NULL, NULL);
+  double be[3];
+  for (int k = 0; k < 3; k++) {
+    double om = 9;
+    memcpy(y, y0, (size_t)n * sizeof *y);
+    CHECK(whirl_torque_run(rod, t0, 0.5 * t0, 2e-3 / (1 << k), te, y, &om, 1 << 30, NULL, NULL) == 0,
+          "Euler: %s", whirl_error_message());
+    be[k] = om;
+  }
+  const double r1a = 2 * be[1] - be[0], r1b = 2 * be[2] - be[1], r2 = (4 * r1b - r1a) / 3;
+  whirl_dyn_config c = {0};
+  c.sp = t0;
+  c.nsched = 2;
+  c.sched_f[0] = 1;
+  c.sched_t[1] = te;
+  c.sched_f[1] = 1 + 0.5 * te;
+  c.t_end = te;
+  c.interval = te;
+  c.rtol = 1e-10;
+  c.atol = 1e-13;
+  double om = 9, phi = 0;
+  memcpy(y, y0, (size_t)n * sizeof *y);
+  whirl_dyn_stats s;
+  CHECK(whirl_torque_dae_run(rod, &c, y, &om, &phi, NULL, NULL, &s) == 0, "IDA: %s",
+        whirl_error_message());
+  CHECK_CLOSE((be[0] - be[1]) / (be[1] - be[2]), 2, 0.05, 0); /* first order */
+  CHECK_CLOSE(om, r2, 1e-6, 0);
+  printf("  measured: rate at t = 0.3: IDA %.10g, Euler %.10g %.10g %.10g -> %.10g (rel %.2g), "
+         "order ratio %.4f\n", om, be[0], be[1], be[2], r2, fabs(om / r2 - 1),
+         (be[0] - be[1]) / (be[1] - be[2]));
+  free(yp);
+  free(y);
+  whirl_steady_free(st);
 }
 
 /* At small Sp the slowest eigenvalue under torque control is the first
@@ -287,6 +376,8 @@ int main(void)
   ratio = whirl_drag_ratio_slender(100);
   RUN(bordered_against_dense);
   RUN(torque_control_finds_the_speed_controlled_state);
+  RUN(torque_dae_finds_the_speed_controlled_state);
+  RUN(torque_dae_against_backward_euler);
   RUN(slowest_mode_is_the_first_bending_mode);
   RUN(folds_against_brute_force_scan);
   RUN(nonlinear_folds_at_one_degree_match_linear);

@@ -6,10 +6,14 @@
 #define WHIRL_DAE_H
 
 #include "whirl/band.h"
+#include "whirl/bordered.h"
 
 typedef int (*whirl_dae_res)(void *ctx, double t, const double *y, const double *yp, double *r);
 typedef int (*whirl_dae_jac)(void *ctx, double t, double cj, const double *y, const double *yp,
                              whirl_band *jac);
+/* The bordered form (whirl/bordered.h): the last unknown couples to all. */
+typedef int (*whirl_dae_bjac)(void *ctx, double t, double cj, const double *y, const double *yp,
+                              whirl_bordered *jac);
 
 typedef struct {
   int n, kl, ku;
@@ -24,6 +28,11 @@ typedef struct {
   long max_steps;     /* per call of whirl_dae_advance */
   /* names unknown i for failure messages ("node 37, z"); may be NULL */
   void (*describe)(void *ctx, int i, char *buf, int cap);
+  /* bjac != NULL: the Jacobian is banded (kl, ku) in the first n - 1
+   * unknowns plus a border for the last, and jac is not used; IDA then
+   * solves with whirl's bordered solver (a custom SUNDIALS matrix and
+   * direct linear solver), at banded cost */
+  whirl_dae_bjac bjac;
 } whirl_dae_problem;
 
 typedef struct {
@@ -44,6 +53,9 @@ void whirl_dae_free(whirl_dae *d);
 int whirl_dae_advance(whirl_dae *d, double tout, double tstop, double *t, double *y, double *yp);
 
 void whirl_dae_get_stats(const whirl_dae *d, whirl_dae_stats *s);
+
+/* The first step IDA tries (instead of its own estimate from yp0). */
+int whirl_dae_set_init_step(whirl_dae *d, double h);
 
 /* Restart from a new state (after a kink in the equations). */
 int whirl_dae_reinit(whirl_dae *d, double t0, const double *y0, const double *yp0);

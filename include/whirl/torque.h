@@ -35,4 +35,12 @@ int whirl_torque_run(whirl_rod *rod, double torque0, double torque_rate, double 
 int whirl_torque_run_schedule(whirl_rod *rod, const whirl_dyn_config *c, double h, double *y,
                               double *omega, whirl_torque_output out, void *ctx);
 
+/* IDA: integrate from (y, *omega, *phi) at c->t_start under the torque
+ * T(t) = whirl_dyn_rate(c, t) (c->sp the nominal torque over kappa/L), output
+ * at t_start (if 0), every c->interval and at c->t_end.  The rate is made
+ * consistent first (the given *omega only starts that solve); y, *omega,
+ * *phi end as the final state. */
+int whirl_torque_dae_run(whirl_rod *rod, const whirl_dyn_config *c, double *y, double *omega,
+                         double *phi, whirl_torque_output out, void *ctx, whirl_dyn_stats *stats);
+
 #endif

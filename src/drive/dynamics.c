@@ -196,7 +196,7 @@ int whirl_dyn_run(whirl_rod *rod, const whirl_dyn_config *c, double *y, whirl_dy
   }
   dae_ctx dc = {rod, c};
   whirl_dae_problem p = {n,       bw,      bw,  dae_res, dae_jac, &dc,
-                         id,      c->rtol, c->atol, 1e3, 500000, describe};
+                         id,      c->rtol, c->atol, 1e3, 500000, describe, NULL};
   whirl_dae *dae = whirl_dae_alloc(&p, c->t_start, y, yp);
   if (dae == NULL) {
     free(yp);

@@ -41,7 +41,7 @@ typedef struct {
   int io_error;
 } frames;
 
-static int checkpoint(frames *fr, const double *y, double t);
+static int checkpoint(frames *fr, const whirl_dyn_frame *f);
 
 /* A checkpoint (frames appended, the state saved, the file flushed) every
  * CKPT_FRAMES frames or CKPT_WALL seconds: a killed run loses at most that. */
@@ -119,7 +119,7 @@ static int collect(void *ctx, const whirl_dyn_frame *f)
   fr->tilt[k] = fr->pin_mode ? whirl_rod_base_tilt(fr->rod, f->y) : 0;
   if (fr->h != NULL && (k == 0 || fr->n - (fr->flushed - fr->base) >= CKPT_FRAMES ||
                         now() - fr->last_ckpt >= CKPT_WALL)) {
-    if (checkpoint(fr, f->y, f->t) != WHIRL_OK) {
+    if (checkpoint(fr, f) != WHIRL_OK) {
       fr->io_error = 1;
       return 1;
     }
@@ -206,13 +206,15 @@ static int append_series(frames *fr)
 
 /* Frames to the file, the state at frame time t (tau) to /checkpoint, flush,
  * and the file under its final name from the first checkpoint on. */
-static int checkpoint(frames *fr, const double *y, double t)
+static int checkpoint(frames *fr, const whirl_dyn_frame *f)
 {
   const size_t n = (size_t)whirl_rod_size(fr->rod);
   int st;
-  if ((st = append_series(fr)) || (st = whirl_h5_replace(fr->h, "/checkpoint/y", 1, &n, y, NULL,
+  if ((st = append_series(fr)) || (st = whirl_h5_replace(fr->h, "/checkpoint/y", 1, &n, f->y, NULL,
                                                          "the state in the clamp's frame")) ||
-      (st = whirl_h5_attr_double(fr->h, "/checkpoint", "t", t)) ||
+      (st = whirl_h5_attr_double(fr->h, "/checkpoint", "t", f->t)) ||
+      (st = whirl_h5_attr_double(fr->h, "/checkpoint", "omega", f->omega)) ||
+      (st = whirl_h5_attr_double(fr->h, "/checkpoint", "phi", f->phi)) ||
       (st = whirl_h5_attr_int(fr->h, "/checkpoint", "frames", fr->flushed)) ||
       (st = whirl_h5_flush(fr->h)) || (st = whirl_h5_publish(fr->h))) {
     return st;
@@ -367,11 +369,18 @@ static int collect_torque(void *ctx, const whirl_torque_frame *f)
 
 /* Where a resumed run restarts: the state, time and frame count of the last
  * checkpoint of out_path; the file opened for appending, cut to them. */
-static int resume_from(const char *out_path, frames *fr, double *y, int n, whirl_dyn_config *cfg)
+static int resume_from(const char *out_path, frames *fr, double *y, int n, whirl_dyn_config *cfg,
+                       double *omega, double *phi)
 {
   size_t got = 0;
   double t = 0;
   int st;
+  if (fr->torque_mode &&
+      (whirl_h5_read_attr_double(out_path, "/checkpoint", "omega", omega) != WHIRL_OK ||
+       whirl_h5_read_attr_double(out_path, "/checkpoint", "phi", phi) != WHIRL_OK)) {
+    return whirl_error_set(WHIRL_EINVAL, "%s: its checkpoint has no crank rate and angle to resume "
+                           "from", out_path);
+  }
   if ((st = whirl_h5_read(out_path, "/checkpoint/y", y, (size_t)n, &got)) != WHIRL_OK ||
       (st = whirl_h5_read_attr_double(out_path, "/checkpoint", "t", &t)) != WHIRL_OK) {
     return whirl_error_set(WHIRL_EINVAL, "%s: no checkpoint to resume from (%s)", out_path,
@@ -453,16 +462,22 @@ static int run_rod(const whirl_scene *sc, const char *out_path, const char *comm
     cfg.pin = 1;
     cfg.txy = sc->txy != 0 ? sc->txy : sc->torque / p->torque_scale;
   }
+  /* actuation B: the crank's rate (a start; IDA balances it) and angle;
+   * cfg.sp is then the nominal torque over kappa/L, the schedule its factor */
+  double om = p->omega * p->tau, phi = 0;
+  if (fr.torque_mode) {
+    cfg.sp = sc->tz != 0 ? sc->tz : sc->torque / p->torque_scale;
+  }
   fr.x = malloc(3 * (size_t)fr.nodes * sizeof *fr.x);
   int st = WHIRL_OK;
   if (rod == NULL || y == NULL || fr.x == NULL) {
     st = whirl_error_set(WHIRL_ENOMEM, "run: no memory for a rod of %d segments", sc->segments);
   } else if (resume) {
-    if (fr.torque_mode) {
-      st = whirl_error_set(WHIRL_EINVAL, "%s: resuming a torque-driven run is not implemented yet",
+    st = resume_from(out_path, &fr, y, n, &cfg, &om, &phi);
+    if (st == WHIRL_OK && fr.torque_mode && sc->step > 0) {
+      st = whirl_error_set(WHIRL_EINVAL, "%s: resuming a backward-Euler run (numerics.step) is not "
+                           "implemented; without numerics.step the run uses IDA and resumes",
                            out_path);
-    } else {
-      st = resume_from(out_path, &fr, y, n, &cfg);
     }
   } else {
     whirl_rod_straight(rod, y); /* the pinned rod: along z (psi = 0) */
@@ -476,14 +491,16 @@ static int run_rod(const whirl_scene *sc, const char *out_path, const char *comm
   if (st == WHIRL_OK) {
     whirl_dyn_stats ds = {0};
     fr.last_ckpt = now();
-    if (fr.torque_mode) {
-      /* cfg.sp is now the nominal torque over kappa/L, the schedule its factor */
-      cfg.sp = sc->tz != 0 ? sc->tz : sc->torque / p->torque_scale;
-      double om = p->omega * p->tau;
-      const double h = sc->step > 0 ? sc->step / p->tau : 1.0 / 400;
+    if (fr.torque_mode && sc->step > 0) { /* fixed-step backward Euler */
+      const double h = sc->step / p->tau;
       st = whirl_torque_run_schedule(rod, &cfg, h, y, &om, collect_torque, &fr);
       ds.t_final = fr.n > 0 ? fr.time[fr.n - 1] / p->tau : 0;
       ds.dae.steps = (long)lround(ds.t_final / h);
+      for (int k = 0; k < fr.n; k++) {
+        ds.max_drift = fmax(ds.max_drift, fr.drift[k]);
+      }
+    } else if (fr.torque_mode) {
+      st = whirl_torque_dae_run(rod, &cfg, y, &om, &phi, collect_torque, &fr, &ds);
       for (int k = 0; k < fr.n; k++) {
         ds.max_drift = fmax(ds.max_drift, fr.drift[k]);
       }

@@ -1,6 +1,12 @@
 /* dae.c: SUNDIALS IDA with a banded Jacobian, as whirl's DAEs need it.
  * Create -> Init -> tolerances -> band matrix and solver -> Jacobian ->
- * id and SuppressAlg; every SUNDIALS return is checked. */
+ * id and SuppressAlg; every SUNDIALS return is checked.
+ *
+ * A bordered Jacobian (the torque-driven rod: one unknown coupled to every
+ * node) goes through a custom SUNMatrix that only carries a whirl_bordered
+ * and a custom direct SUNLinearSolver that factors and solves it: IDA calls
+ * SUNMatZero, then the Jacobian function, then the solver's setup (the
+ * factorisation), then its solve, as for its own band solver. */
 #include "whirl/dae.h"
 
 #include <ida/ida.h>
@@ -28,7 +34,98 @@ struct whirl_dae {
   SUNMatrix a;
   SUNLinearSolver ls;
   whirl_band *jac; /* the caller's Jacobian, copied into a */
+  whirl_bordered *bd; /* the bordered form: a's content */
 };
+
+/* ---- the bordered matrix and its solver -------------------------------- */
+
+static SUNMatrix_ID bm_getid(SUNMatrix a)
+{
+  (void)a;
+  return SUNMATRIX_CUSTOM;
+}
+
+static int bm_zero(SUNMatrix a)
+{
+  (void)a; /* the Jacobian function sets every entry */
+  return 0;
+}
+
+static void bm_destroy(SUNMatrix a)
+{
+  SUNMatFreeEmpty(a); /* the content belongs to the whirl_dae */
+}
+
+static SUNMatrix bordered_matrix(whirl_bordered *b, SUNContext sun)
+{
+  SUNMatrix a = SUNMatNewEmpty(sun);
+  if (a != NULL) {
+    a->content = b;
+    a->ops->getid = bm_getid;
+    a->ops->zero = bm_zero;
+    a->ops->destroy = bm_destroy;
+  }
+  return a;
+}
+
+static SUNLinearSolver_Type bls_gettype(SUNLinearSolver ls)
+{
+  (void)ls;
+  return SUNLINEARSOLVER_DIRECT;
+}
+
+static SUNLinearSolver_ID bls_getid(SUNLinearSolver ls)
+{
+  (void)ls;
+  return SUNLINEARSOLVER_CUSTOM;
+}
+
+static int bls_setup(SUNLinearSolver ls, SUNMatrix a)
+{
+  (void)ls;
+  /* a singular matrix: recoverable, IDA retries with a smaller step */
+  return whirl_bordered_factor(a->content) == WHIRL_OK ? SUNLS_SUCCESS : SUNLS_PACKAGE_FAIL_REC;
+}
+
+static int bls_solve(SUNLinearSolver ls, SUNMatrix a, N_Vector x, N_Vector b, realtype tol)
+{
+  (void)ls;
+  (void)tol;
+  whirl_bordered *bd = a->content;
+  realtype *xv = N_VGetArrayPointer(x);
+  memcpy(xv, N_VGetArrayPointer(b), ((size_t)bd->n + 1) * sizeof *xv);
+  return whirl_bordered_solve(bd, xv) == WHIRL_OK ? SUNLS_SUCCESS : SUNLS_PACKAGE_FAIL_REC;
+}
+
+static int bls_free(SUNLinearSolver ls)
+{
+  SUNLinSolFreeEmpty(ls);
+  return 0;
+}
+
+static SUNLinearSolver bordered_solver(SUNContext sun)
+{
+  SUNLinearSolver ls = SUNLinSolNewEmpty(sun);
+  if (ls != NULL) {
+    ls->ops->gettype = bls_gettype;
+    ls->ops->getid = bls_getid;
+    ls->ops->setup = bls_setup;
+    ls->ops->solve = bls_solve;
+    ls->ops->free = bls_free;
+  }
+  return ls;
+}
+
+static int bjac_cb(realtype t, realtype cj, N_Vector y, N_Vector yp, N_Vector r, SUNMatrix a,
+                   void *data, N_Vector t1, N_Vector t2, N_Vector t3)
+{
+  whirl_dae *d = data;
+  (void)r;
+  (void)t1;
+  (void)t2;
+  (void)t3;
+  return d->p.bjac(d->p.ctx, t, cj, N_VGetArrayPointer(y), N_VGetArrayPointer(yp), a->content);
+}
 
 static int res_cb(realtype t, N_Vector y, N_Vector yp, N_Vector r, void *data)
 {
@@ -76,7 +173,7 @@ static int setup(whirl_dae *d, double t0)
       (st = check(IDASVtolerances(d->ida, p->rtol, d->atol), "IDASVtolerances")) ||
       (st = check(IDASetUserData(d->ida, d), "IDASetUserData")) ||
       (st = check(IDASetLinearSolver(d->ida, d->ls, d->a), "IDASetLinearSolver")) ||
-      (st = check(IDASetJacFn(d->ida, jac_cb), "IDASetJacFn")) ||
+      (st = check(IDASetJacFn(d->ida, p->bjac ? bjac_cb : jac_cb), "IDASetJacFn")) ||
       (st = check(IDASetId(d->ida, d->id), "IDASetId")) ||
       (st = check(IDASetSuppressAlg(d->ida, SUNTRUE), "IDASetSuppressAlg")) ||
       (st = check(IDASetNonlinConvCoef(d->ida, NLS_COEF), "IDASetNonlinConvCoef")) ||
@@ -104,14 +201,19 @@ whirl_dae *whirl_dae_alloc(const whirl_dae_problem *p, double t0, const double *
   d->yp = N_VNew_Serial(n, d->sun);
   d->id = N_VNew_Serial(n, d->sun);
   d->atol = N_VNew_Serial(n, d->sun);
-  d->a = SUNBandMatrix(n, p->ku, p->kl, d->sun);
-  d->jac = whirl_band_alloc(p->n, p->kl, p->ku);
+  if (p->bjac != NULL) {
+    d->bd = whirl_bordered_alloc(p->n - 1, p->kl, p->ku);
+    d->a = d->bd ? bordered_matrix(d->bd, d->sun) : NULL;
+  } else {
+    d->a = SUNBandMatrix(n, p->ku, p->kl, d->sun);
+    d->jac = whirl_band_alloc(p->n, p->kl, p->ku);
+  }
   d->ida = IDACreate(d->sun);
-  if (!d->y || !d->yp || !d->id || !d->atol || !d->a || !d->jac || !d->ida) {
+  if (!d->y || !d->yp || !d->id || !d->atol || !d->a || (!d->jac && !d->bd) || !d->ida) {
     whirl_dae_free(d);
     return NULL;
   }
-  d->ls = SUNLinSol_Band(d->y, d->a, d->sun);
+  d->ls = p->bjac ? bordered_solver(d->sun) : SUNLinSol_Band(d->y, d->a, d->sun);
   if (d->ls == NULL) {
     whirl_dae_free(d);
     return NULL;
@@ -148,8 +250,14 @@ void whirl_dae_free(whirl_dae *d)
   N_VDestroy(d->id);
   N_VDestroy(d->atol);
   whirl_band_free(d->jac);
+  whirl_bordered_free(d->bd);
   SUNContext_Free(&d->sun);
   free(d);
+}
+
+int whirl_dae_set_init_step(whirl_dae *d, double h)
+{
+  return check(IDASetInitStep(d->ida, h), "IDASetInitStep");
 }
 
 int whirl_dae_reinit(whirl_dae *d, double t0, const double *y0, const double *yp0)
