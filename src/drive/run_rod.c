@@ -367,6 +367,46 @@ static int collect_torque(void *ctx, const whirl_torque_frame *f)
   return r;
 }
 
+/* A whole dataset into a new array (*data, *count elements). */
+static int read_all(const char *file, const char *path, double **data, size_t *count)
+{
+  double dummy;
+  size_t n = 0;
+  *data = NULL;
+  (void)whirl_h5_read(file, path, &dummy, 0, &n); /* fails for want of room, gives the count */
+  if (n == 0) {
+    return whirl_error_set(WHIRL_EINVAL, "%s: %s is missing or empty", file, path);
+  }
+  if ((*data = malloc(n * sizeof **data)) == NULL) {
+    return whirl_error_set(WHIRL_ENOMEM, "%s: no memory to read %s", file, path);
+  }
+  int st = whirl_h5_read(file, path, *data, n, count);
+  if (st != WHIRL_OK) {
+    free(*data);
+    *data = NULL;
+  }
+  return st;
+}
+
+/* The first rows rows (of row doubles each) of a dataset into dst. */
+static int read_rows(const char *file, const char *path, double *dst, size_t rows, size_t row)
+{
+  double *all;
+  size_t n;
+  int st = read_all(file, path, &all, &n);
+  if (st != WHIRL_OK) {
+    return st;
+  }
+  if (n < rows * row) {
+    free(all);
+    WHIRL_FAIL(WHIRL_EINVAL, "%s: %s has %zu values, fewer than the %zu frames of /series/time",
+               file, path, n, rows);
+  }
+  memcpy(dst, all, rows * row * sizeof *dst);
+  free(all);
+  return WHIRL_OK;
+}
+
 /* Where a resumed run restarts: the state, time and frame count of the last
  * checkpoint of out_path; the file opened for appending, cut to them. */
 static int resume_from(const char *out_path, frames *fr, double *y, int n, whirl_dyn_config *cfg,
@@ -393,19 +433,54 @@ static int resume_from(const char *out_path, frames *fr, double *y, int n, whirl
   if (whirl_h5_read_attr_string(out_path, "/", "version", buf, sizeof buf) != WHIRL_OK) {
     WHIRL_FAIL(WHIRL_EINVAL, "%s: not a whirl file", out_path);
   }
-  /* the frames in the file: the length of the time axis (a read into no
-   * room fails but reports the count) */
-  double dummy;
-  size_t nt = 0;
-  (void)whirl_h5_read(out_path, "/series/time", &dummy, 0, &nt);
-  if ((st = whirl_h5_open_append(&fr->h, out_path)) != WHIRL_OK) {
-    fr->h = NULL;
+  /* the frames up to the checkpoint's time (the series are appended before
+   * the checkpoint is written, so later frames may exist: they are dropped) */
+  double *times = NULL;
+  size_t nt = 0, nall = 0;
+  if ((st = read_all(out_path, "/series/time", &times, &nall)) != WHIRL_OK) {
     return st;
   }
-  /* the frames up to the checkpoint are kept; later ones cannot exist */
-  fr->base = fr->flushed = (int)nt;
+  while (nt < nall && times[nt] <= t * fr->tau * (1 + 1e-12)) {
+    nt++;
+  }
+  free(times);
+  fr->n = 0;
+  while (fr->cap < (int)nt && reserve(fr)) {
+    fr->n = fr->cap; /* reserve grows when n reaches cap */
+  }
+  fr->n = 0;
+  if (fr->cap < (int)nt) {
+    WHIRL_FAIL(WHIRL_ENOMEM, "%s: no memory for its %zu frames", out_path, nt);
+  }
+  /* every series back into memory; the file is then written anew (under a
+   * temporary name, renamed over this one at the first checkpoint), since a
+   * file killed while it was written may read but not take appends */
+  const size_t nn = 3 * (size_t)fr->nodes, ns = (size_t)fr->segments;
+  const struct {
+    const char *path;
+    double *dst;
+    size_t row;
+    int want;
+  } series[] = {
+      {"/series/time", fr->time, 1, 1},          {"/series/r", fr->r, nn, 1},
+      {"/series/tension", fr->tension, ns, 1},   {"/series/clamp_angle", fr->angle, 1, 1},
+      {"/series/clamp_rate", fr->rate, 1, 1},    {"/series/drift", fr->drift, 1, 1},
+      {"/series/Fz", fr->obs[0], 1, 1},          {"/series/Tz", fr->obs[1], 1, 1},
+      {"/series/Txy", fr->obs[2], 1, 1},         {"/series/delta", fr->obs[3], 1, 1},
+      {"/series/dtheta", fr->obs[4], 1, 1},      {"/series/twist", fr->twist, ns, fr->has_twist},
+      {"/series/torque", fr->torque, 1, fr->torque_mode || fr->pin_mode},
+      {"/series/tilt", fr->tilt, 1, fr->pin_mode},
+  };
+  for (size_t k = 0; k < sizeof series / sizeof series[0]; k++) {
+    if (series[k].want && (st = read_rows(out_path, series[k].path, series[k].dst, nt,
+                                          series[k].row)) != WHIRL_OK) {
+      return st;
+    }
+  }
+  fr->n = (int)nt;
+  fr->base = fr->flushed = 0;
   cfg->t_start = t;
-  return whirl_h5_attr_int(fr->h, "/", "complete", 0);
+  return WHIRL_OK;
 }
 
 /* Actuation A from its steady state: the pinned rod under the couple of t = 0. */
@@ -478,6 +553,9 @@ static int run_rod(const whirl_scene *sc, const char *out_path, const char *comm
       st = whirl_error_set(WHIRL_EINVAL, "%s: resuming a backward-Euler run (numerics.step) is not "
                            "implemented; without numerics.step the run uses IDA and resumes",
                            out_path);
+    }
+    if (st == WHIRL_OK) {
+      st = open_rod(sc, out_path, command, &fr);
     }
   } else {
     whirl_rod_straight(rod, y); /* the pinned rod: along z (psi = 0) */
