@@ -470,13 +470,22 @@ TEST(no_identifier_leaks)
   }
   CHECK(H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_ALL) == 0, "%ld HDF5 objects open",
         (long)H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_ALL));
-  before = heap_in_use();
-  for (int i = 0; i < LEAK_ROUNDS; i++) {
-    leak_batch(final, r);
+  /* a leak grows the heap round after round; a table of HDF5's (or of
+   * malloc) that resizes once grows it in one window only: so the growth
+   * must stay small in at least one of two windows (seen in CI: 1568 bytes
+   * once in 20 rounds, nothing in the next 20) */
+  size_t grow[2];
+  for (int w = 0; w < 2; w++) {
+    before = heap_in_use();
+    for (int i = 0; i < LEAK_ROUNDS; i++) {
+      leak_batch(final, r);
+    }
+    after = heap_in_use();
+    grow[w] = after > before ? after - before : 0;
   }
-  after = heap_in_use();
-  CHECK(after <= before + LEAK_ROUNDS * 64, "heap grew by %zu bytes in %d rounds",
-        after - before, LEAK_ROUNDS);
+  CHECK(grow[0] <= LEAK_ROUNDS * 64 || grow[1] <= LEAK_ROUNDS * 64,
+        "heap grew by %zu and %zu bytes in two windows of %d rounds", grow[0], grow[1],
+        LEAK_ROUNDS);
   free(r);
   unlink(final);
 }
