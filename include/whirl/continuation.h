@@ -15,11 +15,11 @@
  *     [R_y R_Omega; g_y g_Omega] z = -lambda [R_ydot 0; g_ydot 0] z,
  * a generalised eigenproblem; its eigenvalues nearest zero (the slow ones,
  * where the folds are) are found by Arnoldi iteration on the shift-invert
- * operator -A^{-1} B (40 vectors, LAPACK dgeev on the Hessenberg matrix):
+ * operator -A^{-1} B (24 vectors, LAPACK dgeev on the Hessenberg matrix):
  * the state is stable if all converged ones within a factor 1e3 of the
  * slowest have Re lambda < 0.  The same without the border gives the
  * stability under the prescribed rate (or the prescribed couple of the pin,
- * actuation A): R_y z = -lambda R_ydot z. */
+ * actuation A): R_y z = -lambda R_ydot z, with 40 vectors. */
 #ifndef WHIRL_CONTINUATION_H
 #define WHIRL_CONTINUATION_H
 

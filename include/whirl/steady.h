@@ -28,7 +28,8 @@ double whirl_steady_sp(const whirl_steady *st);
 int whirl_steady_goto(whirl_steady *st, double sp);
 
 /* Actuation A: the steady state of the pinned rod (whirl_rod_set_pin) at
- * Sp under the couple m (rotating frame), from the rod at rest along z by
+ * Sp (signed: the sense of rotation) under the couple m (rotating frame),
+ * from the rod at rest along z by
  * Newton's method with the couple raised from 0 to m in adaptive fractions.
  * The rod's pin is left at m.  On failure the message names the fraction
  * reached. */

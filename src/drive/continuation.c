@@ -315,7 +315,10 @@ int whirl_continue(const whirl_rod_params *p, double sp0, double sp1, whirl_bran
 /* Stability under torque control.                                         */
 /* ---------------------------------------------------------------------- */
 
-enum { ARNOLDI_K = 40 };
+/* Krylov vectors: 24 find the slow real eigenvalue of a fold; the pin's
+ * precession (actuation A) sits at |lambda| ~ Sp, beyond some 2 Sp^(1/4)
+ * bending modes, and needs more at Sp ~ 1e4 */
+enum { ARNOLDI_K = 40, ARNOLDI_K_TORQUE = 24 };
 
 /* w = T v for the shift-invert operator T = -A^{-1} B (v, w of length m). */
 typedef void (*shift_invert_fn)(void *ctx, const double *v, double *w);
@@ -327,15 +330,18 @@ typedef void (*shift_invert_fn)(void *ctx, const double *v, double *w);
  * 1e-8 |nu| and |nu| is within 1e3 of the largest: the slow end, where a
  * fold's or a precession's eigenvalue crosses zero; the fast end is where
  * the infinite eigenvalues of the constraints, perturbed by rounding, show.
+ * kmax (<= ARNOLDI_K) vectors.
  * *lead gets the largest Re lambda counted (-HUGE_VAL if none), *lead_im its
  * imaginary part.  Returns 0, or -1 when out of memory or dgeev fails. */
-static int slow_spectrum(int m, shift_invert_fn op, void *ctx, double *lead, double *lead_im)
+static int slow_spectrum(int m, int kmax, shift_invert_fn op, void *ctx, double *lead,
+                         double *lead_im)
 {
-  const int k = ARNOLDI_K < m ? ARNOLDI_K : m;
+  const int k = kmax < m ? kmax : m;
   double *v = calloc((size_t)(k + 1) * (size_t)m, sizeof *v);
   double *h = calloc((size_t)(k + 1) * (size_t)k, sizeof *h);
   double wr[ARNOLDI_K], wi[ARNOLDI_K];
-  static_assert(ARNOLDI_K <= 64, "the Hessenberg matrices live on the stack");
+  static_assert(ARNOLDI_K <= 64 && ARNOLDI_K_TORQUE <= ARNOLDI_K,
+                "the Hessenberg matrices live on the stack");
   double hh[ARNOLDI_K * ARNOLDI_K], vr[ARNOLDI_K * ARNOLDI_K];
   int result = -1;
   if (v == NULL || h == NULL) {
@@ -494,7 +500,7 @@ int whirl_torque_stability(whirl_rod *rod, double omega, const double *y, double
     goto done;
   }
   si_ctx c = {n, a, NULL, b, gyp};
-  if (slow_spectrum(n + 1, torque_op, &c, lead, &im) == 0) {
+  if (slow_spectrum(n + 1, ARNOLDI_K_TORQUE, torque_op, &c, lead, &im) == 0) {
     result = *lead < 0;
   }
 done:
@@ -525,7 +531,7 @@ int whirl_rate_stability(whirl_rod *rod, double omega, const double *y, double *
     goto done;
   }
   si_ctx c = {n, NULL, a, b, NULL};
-  if (slow_spectrum(n, rate_op, &c, lead, &im) == 0) {
+  if (slow_spectrum(n, ARNOLDI_K, rate_op, &c, lead, &im) == 0) {
     result = *lead < 0;
     if (lead_im) {
       *lead_im = im;

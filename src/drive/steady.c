@@ -148,8 +148,8 @@ void whirl_steady_observables(whirl_steady *st, whirl_observables *obs)
 
 int whirl_steady_pinned(whirl_steady *st, double sp, const double m[3])
 {
-  if (!(sp > 0 && isfinite(sp)) || !(isfinite(m[0]) && isfinite(m[1]) && isfinite(m[2]))) {
-    WHIRL_FAIL(WHIRL_EINVAL, "steady: Sp = %g and the couple must be finite, Sp > 0", sp);
+  if (!(sp != 0 && isfinite(sp)) || !(isfinite(m[0]) && isfinite(m[1]) && isfinite(m[2]))) {
+    WHIRL_FAIL(WHIRL_EINVAL, "steady: Sp = %g and the couple must be finite, Sp nonzero", sp);
   }
   /* the pinned rod at rest stands along z: x_i = x_0 + s_i e_z */
   whirl_rod_straight(st->rod, st->y);
