@@ -70,6 +70,8 @@ assert np.ptp(s["tilt"][:]) < 1e-6 and abs(np.degrees(s["tilt"][0]) - 14.0) < 0.
 t = b["series/tilt"][:]
 assert abs(t[-1] - t[-2]) < 1e-6 and 45 < np.degrees(t[-1]) < 55
 PY
+expect "torque run until steady" 0 $BIN run scenes/rampB-0mm.ini --no-output --set drive.schedule=0:0.6 --set numerics.steady_tol=1e-6
+grep -q '^steady=1' "$ERR" && ok "a torque-driven run stops once steady" || bad "torque steady" "$(cat "$ERR")"
 expect "torque ramp run" 0 $BIN run scenes/rampB-0mm.ini -o "$TMPD/ramp.h5" --set numerics.t_end=4000 --set output.interval=200
 /usr/bin/python3 - "$TMPD/ramp.h5" <<'PY' && ok "ramp file has the applied torque and the rate" || bad "ramp file" "layout"
 import sys, h5py

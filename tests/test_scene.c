@@ -703,6 +703,13 @@ TEST(err_torque_modes)
                "%s:8: drive.start: must be one of rest, steady (got 'still')", f);
   CHECK_MSG_IS(load_min_plus(&sc, "mode.ini", "txy = -1\n"),
                "%s:8: drive.txy: must be > 0 (got -1)", f);
+  /* the fixed Euler step belongs to actuation B, and has no steady test */
+  CHECK_MSG_IS(load_min_plus(&sc, "mode.ini", "[numerics]\nstep = 2\n"),
+               "%s:9: numerics.step: needs drive.mode = axial_torque (the other runs use IDA)", f);
+  CHECK_MSG_IS(load_min_plus(&sc, "mode.ini", "mode = axial_torque\ntz = 0.1\n[numerics]\n"
+                                              "model = rod\nstep = 2\nsteady_tol = 1e-6\n"),
+               "%s:13: numerics.steady_tol: numerics.steady_tol needs the IDA run: not with "
+               "numerics.step (backward Euler)", f);
   CHECK_OK(load_min_plus(&sc, "mode.ini", "mode = transverse_torque\ntxy = 0.5\nstart = steady\n"
                                           "[numerics]\nmodel = rod\n"));
   CHECK(sc.drive == WHIRL_DRIVE_TRANSVERSE_TORQUE && sc.txy == 0.5 && sc.start == 1 &&

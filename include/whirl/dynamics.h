@@ -50,6 +50,11 @@ double whirl_dyn_rate(const whirl_dyn_config *c, double t);
 double whirl_dyn_couple(const whirl_dyn_config *c, double t);
 double whirl_dyn_angle(const whirl_dyn_config *c, double t);
 
+/* max |xdot| over max |Omega| r of the nodes (r their distance from z): how
+ * far (y, yp) is from a steady rotation; the test of steady_tol. */
+double whirl_dyn_unsteadiness(const whirl_rod *rod, double omega, const double *y,
+                              const double *yp);
+
 /* Consistent rates for state y (tensions in y are replaced): solves the
  * saddle-point system of whirl_rod_rate_residual; yp gets xdot, 0 for the
  * tensions. */

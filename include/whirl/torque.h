@@ -38,8 +38,9 @@ int whirl_torque_run_schedule(whirl_rod *rod, const whirl_dyn_config *c, double 
 /* IDA: integrate from (y, *omega, *phi) at c->t_start under the torque
  * T(t) = whirl_dyn_rate(c, t) (c->sp the nominal torque over kappa/L), output
  * at t_start (if 0), every c->interval and at c->t_end.  The rate is made
- * consistent first (the given *omega only starts that solve); y, *omega,
- * *phi end as the final state. */
+ * balanced first (two Euler steps; the given *omega only starts them); with
+ * c->steady_tol > 0 the run stops once steady (whirl_dyn_unsteadiness) after
+ * the schedule's last point; y, *omega, *phi end as the final state. */
 int whirl_torque_dae_run(whirl_rod *rod, const whirl_dyn_config *c, double *y, double *omega,
                          double *phi, whirl_torque_output out, void *ctx, whirl_dyn_stats *stats);
 

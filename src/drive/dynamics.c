@@ -141,8 +141,8 @@ static int dae_jac(void *ctx, double t, double cj, const double *y, const double
   return whirl_rod_jacobian(d->rod, whirl_dyn_rate(d->c, t), cj, y, yp, jac);
 }
 
-/* max |xdot| over max |v| of the nodes: how far from a steady rotation. */
-static double unsteadiness(const whirl_rod *rod, double omega, const double *y, const double *yp)
+double whirl_dyn_unsteadiness(const whirl_rod *rod, double omega, const double *y,
+                              const double *yp)
 {
   const int k = whirl_rod_block(rod), nb = whirl_rod_size(rod) / k;
   double vmax = 0, xdmax = 0;
@@ -219,7 +219,7 @@ int whirl_dyn_run(whirl_rod *rod, const whirl_dyn_config *c, double *y, whirl_dy
     }
     stop = emit(out, ctx, rod, c, t, y, yp, &s);
     if (c->steady_tol > 0 && t >= last_kink &&
-        unsteadiness(rod, whirl_dyn_rate(c, t), y, yp) <= c->steady_tol) {
+        whirl_dyn_unsteadiness(rod, whirl_dyn_rate(c, t), y, yp) <= c->steady_tol) {
       s.steady = 1;
       break;
     }

@@ -354,6 +354,7 @@ int whirl_torque_dae_run(whirl_rod *rod, const whirl_dyn_config *c, double *y, d
     goto done;
   }
   int stop = 0;
+  const double last_kink = c->nsched > 0 ? c->sched_t[c->nsched - 1] : 0;
   const int k0 = 1 + (int)floor(c->t_start / c->interval * (1 + 1e-12));
   for (int k = k0; !stop && st == WHIRL_OK && t < c->t_end; k++) {
     const double tout = fmin(c->t_end, k * c->interval);
@@ -363,6 +364,11 @@ int whirl_torque_dae_run(whirl_rod *rod, const whirl_dyn_config *c, double *y, d
     if (st == WHIRL_OK && out != NULL) {
       whirl_torque_frame f = {t, yy[n + 1], yy, whirl_dyn_rate(c, t), yy[n], yp};
       stop = out(ctx, &f);
+    }
+    if (st == WHIRL_OK && c->steady_tol > 0 && t >= last_kink &&
+        whirl_dyn_unsteadiness(rod, yy[n + 1], yy, yp) <= c->steady_tol) {
+      s.steady = 1;
+      break;
     }
   }
   whirl_dae_get_stats(dae, &s.dae);

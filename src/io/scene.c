@@ -767,6 +767,9 @@ static int check_drive(const whirl_scene *sc)
 {
   int last = -1, prev = -1;
   size_t i;
+  if (sc->drive != WHIRL_DRIVE_AXIAL_TORQUE && whirl_scene_find(sc, "numerics.step") != NULL) {
+    return fail_key(sc, "numerics.step", "needs drive.mode = axial_torque (the other runs use IDA)");
+  }
   if (sc->drive != WHIRL_DRIVE_TRANSVERSE_TORQUE) {
     if (whirl_scene_find(sc, "drive.txy") != NULL) {
       return fail_key(sc, "drive.txy", "needs drive.mode = transverse_torque");
@@ -785,6 +788,10 @@ static int check_drive(const whirl_scene *sc)
   } else if (sc->drive == WHIRL_DRIVE_AXIAL_TORQUE) {
     if (sc->model != WHIRL_MODEL_ROD) {
       return fail_key(sc, "drive.mode", "'axial_torque' needs numerics.model = rod");
+    }
+    if (whirl_scene_find(sc, "numerics.step") != NULL && sc->steady_tol > 0) {
+      return fail_key(sc, later_of(sc, "numerics.step", "numerics.steady_tol"),
+                      "numerics.steady_tol needs the IDA run: not with numerics.step (backward Euler)");
     }
     if (ntorque != 1) {
       return fail_key(sc, ntorque ? "drive.tz" : "drive.torque",
