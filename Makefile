@@ -22,8 +22,7 @@ PKGS    := hdf5-serial gsl lapacke inih
 PKG_CFLAGS = $(shell pkg-config --cflags $(PKGS) 2>/dev/null)
 PKG_LIBS   = $(shell pkg-config --libs $(PKGS) 2>/dev/null)
 # Debian's SUNDIALS 6.4 ships no pkg-config files: its libraries are named directly.
-SUN_LIBS   := -lsundials_ida -lsundials_kinsol -lsundials_nvecserial \
-              -lsundials_sunmatrixband -lsundials_sunlinsolband
+SUN_LIBS   := -lsundials_ida -lsundials_nvecserial
 CPPFLAGS += -Iinclude -Isrc -D_DEFAULT_SOURCE $(PKG_CFLAGS)
 # Smith's complex division inline instead of the Annex G library call
 # (our complex values are finite and well scaled; see docs/design.md).

@@ -1,12 +1,17 @@
-/* dae.c: SUNDIALS IDA with a banded Jacobian, as whirl's DAEs need it.
- * Create -> Init -> tolerances -> band matrix and solver -> Jacobian ->
- * id and SuppressAlg; every SUNDIALS return is checked.
+/* dae.c: SUNDIALS IDA with a banded (or bordered banded) Jacobian, as
+ * whirl's DAEs need it.  Create -> Init -> tolerances -> matrix and solver ->
+ * Jacobian -> id and SuppressAlg; every SUNDIALS return is checked.
  *
- * A bordered Jacobian (the torque-driven rod: one unknown coupled to every
- * node) goes through a custom SUNMatrix that only carries a whirl_bordered
- * and a custom direct SUNLinearSolver that factors and solves it: IDA calls
- * SUNMatZero, then the Jacobian function, then the solver's setup (the
- * factorisation), then its solve, as for its own band solver. */
+ * The matrix is a custom SUNMatrix that only points back to the whirl_dae,
+ * whose whirl_band (or whirl_bordered, for the torque-driven rod: one
+ * unknown coupled to every node) the caller's Jacobian fills directly, and
+ * the linear solver a custom direct SUNLinearSolver that factors and solves
+ * it with LAPACK (dgbtrf/dgbtrs, via whirl/band.h and whirl/bordered.h).  IDA
+ * calls SUNMatZero, the Jacobian function, the solver's setup (the
+ * factorisation) and its solve, as for its own band solver.  Measured:
+ * SUNDIALS' own band back-substitution (SUNDlsMat_bandGBTRS) took 42 % of a
+ * rod run; with LAPACK the run at Sp 1000, N 100 went from 1.01 s to 0.55 s
+ * (8778 steps both). */
 #include "whirl/dae.h"
 
 #include <ida/ida.h>
@@ -16,8 +21,6 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sundials/sundials_context.h>
-#include <sunlinsol/sunlinsol_band.h>
-#include <sunmatrix/sunmatrix_band.h>
 
 #include "whirl/error.h"
 
@@ -56,11 +59,12 @@ static void bm_destroy(SUNMatrix a)
   SUNMatFreeEmpty(a); /* the content belongs to the whirl_dae */
 }
 
-static SUNMatrix bordered_matrix(whirl_bordered *b, SUNContext sun)
+/* The content is the whirl_dae: its band (jac) or its bordered matrix (bd). */
+static SUNMatrix whirl_matrix(whirl_dae *d, SUNContext sun)
 {
   SUNMatrix a = SUNMatNewEmpty(sun);
   if (a != NULL) {
-    a->content = b;
+    a->content = d;
     a->ops->getid = bm_getid;
     a->ops->zero = bm_zero;
     a->ops->destroy = bm_destroy;
@@ -83,18 +87,21 @@ static SUNLinearSolver_ID bls_getid(SUNLinearSolver ls)
 static int bls_setup(SUNLinearSolver ls, SUNMatrix a)
 {
   (void)ls;
+  whirl_dae *d = a->content;
+  const int st = d->bd ? whirl_bordered_factor(d->bd) : whirl_band_factor(d->jac);
   /* a singular matrix: recoverable, IDA retries with a smaller step */
-  return whirl_bordered_factor(a->content) == WHIRL_OK ? SUNLS_SUCCESS : SUNLS_PACKAGE_FAIL_REC;
+  return st == WHIRL_OK ? SUNLS_SUCCESS : SUNLS_PACKAGE_FAIL_REC;
 }
 
 static int bls_solve(SUNLinearSolver ls, SUNMatrix a, N_Vector x, N_Vector b, realtype tol)
 {
   (void)ls;
   (void)tol;
-  whirl_bordered *bd = a->content;
+  whirl_dae *d = a->content;
   realtype *xv = N_VGetArrayPointer(x);
-  memcpy(xv, N_VGetArrayPointer(b), ((size_t)bd->n + 1) * sizeof *xv);
-  return whirl_bordered_solve(bd, xv) == WHIRL_OK ? SUNLS_SUCCESS : SUNLS_PACKAGE_FAIL_REC;
+  memcpy(xv, N_VGetArrayPointer(b), (size_t)d->p.n * sizeof *xv);
+  const int st = d->bd ? whirl_bordered_solve(d->bd, xv) : whirl_band_solve(d->jac, xv);
+  return st == WHIRL_OK ? SUNLS_SUCCESS : SUNLS_PACKAGE_FAIL_REC;
 }
 
 static int bls_free(SUNLinearSolver ls)
@@ -103,7 +110,7 @@ static int bls_free(SUNLinearSolver ls)
   return 0;
 }
 
-static SUNLinearSolver bordered_solver(SUNContext sun)
+static SUNLinearSolver whirl_solver(SUNContext sun)
 {
   SUNLinearSolver ls = SUNLinSolNewEmpty(sun);
   if (ls != NULL) {
@@ -124,7 +131,8 @@ static int bjac_cb(realtype t, realtype cj, N_Vector y, N_Vector yp, N_Vector r,
   (void)t1;
   (void)t2;
   (void)t3;
-  return d->p.bjac(d->p.ctx, t, cj, N_VGetArrayPointer(y), N_VGetArrayPointer(yp), a->content);
+  (void)a;
+  return d->p.bjac(d->p.ctx, t, cj, N_VGetArrayPointer(y), N_VGetArrayPointer(yp), d->bd);
 }
 
 static int res_cb(realtype t, N_Vector y, N_Vector yp, N_Vector r, void *data)
@@ -139,22 +147,11 @@ static int jac_cb(realtype t, realtype cj, N_Vector y, N_Vector yp, N_Vector r, 
 {
   whirl_dae *d = data;
   (void)r;
+  (void)a;
   (void)t1;
   (void)t2;
   (void)t3;
-  int st = d->p.jac(d->p.ctx, t, cj, N_VGetArrayPointer(y), N_VGetArrayPointer(yp), d->jac);
-  if (st != 0) {
-    return st;
-  }
-  const int n = d->p.n, kl = d->p.kl, ku = d->p.ku;
-  for (int j = 0; j < n; j++) {
-    realtype *col = SUNBandMatrix_Column(a, j);
-    const int i0 = j - ku > 0 ? j - ku : 0, i1 = j + kl < n - 1 ? j + kl : n - 1;
-    for (int i = i0; i <= i1; i++) {
-      SM_COLUMN_ELEMENT_B(col, i, j) = *whirl_band_at(d->jac, i, j);
-    }
-  }
-  return 0;
+  return d->p.jac(d->p.ctx, t, cj, N_VGetArrayPointer(y), N_VGetArrayPointer(yp), d->jac);
 }
 
 static int check(int flag, const char *what)
@@ -203,17 +200,16 @@ whirl_dae *whirl_dae_alloc(const whirl_dae_problem *p, double t0, const double *
   d->atol = N_VNew_Serial(n, d->sun);
   if (p->bjac != NULL) {
     d->bd = whirl_bordered_alloc(p->n - 1, p->kl, p->ku);
-    d->a = d->bd ? bordered_matrix(d->bd, d->sun) : NULL;
   } else {
-    d->a = SUNBandMatrix(n, p->ku, p->kl, d->sun);
     d->jac = whirl_band_alloc(p->n, p->kl, p->ku);
   }
+  d->a = whirl_matrix(d, d->sun);
   d->ida = IDACreate(d->sun);
   if (!d->y || !d->yp || !d->id || !d->atol || !d->a || (!d->jac && !d->bd) || !d->ida) {
     whirl_dae_free(d);
     return NULL;
   }
-  d->ls = p->bjac ? bordered_solver(d->sun) : SUNLinSol_Band(d->y, d->a, d->sun);
+  d->ls = whirl_solver(d->sun);
   if (d->ls == NULL) {
     whirl_dae_free(d);
     return NULL;
