@@ -63,7 +63,32 @@ for k in ["Fz", "Tz", "Txy", "delta", "dtheta"]:
     assert abs(x - y) <= 1e-5 * abs(x), (k, x, y)
 assert np.abs(a["series/r"][:] - b["series/r"][:]).max() < 1e-6
 PY
+cp "$TMPD/ref.h5" "$TMPD/ref0.h5"
 expect "resume of a finished file still works" 0 $BIN run --resume "$TMPD/ref.h5"
+expect "and a second time" 0 $BIN run --resume "$TMPD/ref.h5"
+/usr/bin/python3 - "$TMPD/ref0.h5" "$TMPD/ref.h5" <<'PY' && ok "a resumed finished file keeps its frames, once each, and its checkpoint" || bad "resume of a finished file" "changed"
+import sys, h5py, numpy as np
+a, b = h5py.File(sys.argv[1], "r"), h5py.File(sys.argv[2], "r")
+ta, tb = a["series/time"][:], b["series/time"][:]
+assert np.array_equal(ta, tb) and np.all(np.diff(tb) > 0), (len(ta), len(tb))
+assert "checkpoint" in b and b["checkpoint"].attrs["t"] == a["checkpoint"].attrs["t"]
+assert np.array_equal(a["series/r"][:], b["series/r"][:]) and b.attrs["complete"] == 1
+PY
+# a run whose every checkpoint is the first frame (t = 0): resumed, frame 0 stays single
+expect "a short run" 0 $BIN run scenes/rampB-0mm.ini -o "$TMPD/short.h5" --set output.interval=3000
+expect "resumed from its checkpoint" 0 $BIN run --resume "$TMPD/short.h5"
+/usr/bin/python3 - "$TMPD/short.h5" <<'PY' && ok "no frame stored twice" || bad "short resume" "times repeat"
+import sys, h5py, numpy as np
+t = h5py.File(sys.argv[1], "r")["series/time"][:]
+assert len(t) == 12 and np.all(np.diff(t) > 0), t
+PY
+# output times closer than the torque run's start (two Euler steps): every frame its own time
+expect "torque run, frames 0.05 s apart" 0 $BIN run scenes/rampB-0mm.ini -o "$TMPD/fine.h5" --set numerics.t_end=2 --set output.interval=0.05
+/usr/bin/python3 - "$TMPD/fine.h5" <<'PY' && ok "41 frames at distinct times up to t_end" || bad "fine frames" "times"
+import sys, h5py, numpy as np
+t = h5py.File(sys.argv[1], "r")["series/time"][:]
+assert len(t) == 41 and np.all(np.diff(t) > 0) and abs(t[-1] - 2) < 1e-9, t
+PY
 
 # the same for a torque-driven run (actuation B by IDA: the crank's rate and
 # angle are in the checkpoint), under a constant torque (a resumed ramp would

@@ -210,13 +210,14 @@ TEST(neutral_mode_of_the_linear_model)
   /* small couples (tilt 0.14 and 0.28 deg at Sp 10): the rate vanishes like
    * tilt^2 (ratio 4 to O(tilt^2) = 1e-5) and Im lambda -> Sp (the linear
    * model's rigid tilt, neutral, e^{-i Sp t} in the rotating frame) */
-  double g[2], f[2];
+  double g[2] = {0, 0}, f[2] = {0, 0};
   for (int k = 0; k < 2; k++) {
     whirl_steady *sd = pinned(40, 10, 0.0065 * (k + 1));
     if (sd == NULL) {
       return;
     }
-    whirl_rate_stability(whirl_steady_rod(sd), 10, whirl_steady_state(sd), &g[k], &f[k]);
+    CHECK(whirl_rate_stability(whirl_steady_rod(sd), 10, whirl_steady_state(sd), &g[k], &f[k]) >= 0,
+          "stability %d", k);
     whirl_steady_free(sd);
   }
   CHECK(g[0] > 0, "growth %g", g[0]);

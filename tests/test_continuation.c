@@ -123,6 +123,70 @@ TEST(torque_dae_finds_the_speed_controlled_state)
   }
 }
 
+/* The bordered Jacobian of the torque-driven DAE (rod, phi, Omega) against
+ * central differences of its residual (step 1e-6: error O(h^2) times the
+ * third derivatives, entries up to ~N^4), at a bent, moving state, with and
+ * without twist, off the axis. */
+TEST(torque_dae_jacobian_against_differences)
+{
+  for (int tw = 0; tw < 2; tw++) {
+    whirl_rod_params p = {12, tw, ratio, 15 * M_PI / 180, 0.02, 2.0 / 3.0,
+                          tw ? (log(100.0) + 0.5) / 1e4 : 0};
+    whirl_steady *st = whirl_steady_alloc(&p);
+    CHECK(whirl_steady_goto(st, 30.0) == 0, "steady");
+    whirl_rod *rod = whirl_steady_rod(st);
+    const int n = whirl_rod_size(rod), m = n + 2, bw = whirl_rod_bandwidth(rod);
+    double *y = malloc((size_t)m * sizeof *y), *yp = malloc((size_t)m * sizeof *yp);
+    double *rp = malloc((size_t)m * sizeof *rp), *rm = malloc((size_t)m * sizeof *rm);
+    double *col = malloc((size_t)m * sizeof *col);
+    for (int i = 0; i < m; i++) {
+      y[i] = i < n ? whirl_steady_state(st)[i] : i == n ? 0.3 : 31.0;
+      yp[i] = 0.1 * sin(1.3 * i + 0.2); /* a moving state */
+    }
+    whirl_dyn_config c = {0};
+    c.sp = 0.15;
+    whirl_bordered *jac = whirl_bordered_alloc(n + 1, bw, bw);
+    const double cj = 37.0;
+    CHECK(whirl_torque_dae_jacobian(rod, &c, 0, cj, y, yp, jac) == 0, "jacobian");
+    double worst = 0, big = 0;
+    for (int j = 0; j < m; j++) {
+      const double h = 1e-6, sy = y[j], sp = yp[j];
+      y[j] = sy + h;
+      whirl_torque_dae_residual(rod, &c, 0, y, yp, rp);
+      y[j] = sy - h;
+      whirl_torque_dae_residual(rod, &c, 0, y, yp, rm);
+      y[j] = sy;
+      for (int i = 0; i < m; i++) {
+        col[i] = (rp[i] - rm[i]) / (2 * h);
+      }
+      yp[j] = sp + h;
+      whirl_torque_dae_residual(rod, &c, 0, y, yp, rp);
+      yp[j] = sp - h;
+      whirl_torque_dae_residual(rod, &c, 0, y, yp, rm);
+      yp[j] = sp;
+      for (int i = 0; i < m; i++) {
+        const double fd = col[i] + cj * (rp[i] - rm[i]) / (2 * h);
+        /* the bordered layout: band (rows/columns < n + 1), column c, row d, corner e */
+        const double a = i <= n && j <= n ? (abs(i - j) <= bw ? *whirl_band_at(jac->a, i, j) : 0)
+                         : i <= n         ? jac->c[i]
+                         : j <= n         ? jac->d[j]
+                                          : jac->e;
+        worst = fmax(worst, fabs(a - fd));
+        big = fmax(big, fabs(fd));
+      }
+    }
+    CHECK(worst < 1e-6 * big, "twist %d: Jacobian error %g of %g", tw, worst, big);
+    printf("  measured: twist %d: max |J - J_fd| = %.3g, max |J| = %.3g\n", tw, worst, big);
+    whirl_bordered_free(jac);
+    free(y);
+    free(yp);
+    free(rp);
+    free(rm);
+    free(col);
+    whirl_steady_free(st);
+  }
+}
+
 /* IDA against the independent backward-Euler integrator: a torque ramp of
  * 50 %/tau from the balanced state at Sp 9 (no initial layer), the rate at
  * t = 0.3.  Euler at h = 2e-3 .. 5e-4 is first order (the differences halve);
@@ -377,6 +441,7 @@ int main(void)
   RUN(bordered_against_dense);
   RUN(torque_control_finds_the_speed_controlled_state);
   RUN(torque_dae_finds_the_speed_controlled_state);
+  RUN(torque_dae_jacobian_against_differences);
   RUN(torque_dae_against_backward_euler);
   RUN(slowest_mode_is_the_first_bending_mode);
   RUN(folds_against_brute_force_scan);

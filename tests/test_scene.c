@@ -701,6 +701,10 @@ TEST(err_torque_modes)
                "%s:8: drive.start: needs drive.mode = transverse_torque", f);
   CHECK_MSG_IS(load_min_plus(&sc, "mode.ini", "start = still\n"),
                "%s:8: drive.start: must be one of rest, steady (got 'still')", f);
+  CHECK_MSG_IS(load_min_plus(&sc, "mode.ini", "mode = transverse_torque\ntorque = -2e-3\n"
+                                              "[numerics]\nmodel = rod\n"),
+               "%s:9: drive.torque: the amplitude of the transverse torques must be > 0 N m (got "
+               "-0.002; the sense of rotation is the sign of the rate)", f);
   CHECK_MSG_IS(load_min_plus(&sc, "mode.ini", "txy = -1\n"),
                "%s:8: drive.txy: must be > 0 (got -1)", f);
   /* the fixed Euler step belongs to actuation B, and has no steady test */

@@ -42,7 +42,10 @@ typedef struct {
 
 typedef struct whirl_dae whirl_dae;
 
-/* Set up IDA at t0 with consistent (y0, yp0). NULL if out of memory. */
+/* Set up IDA at t0 with consistent (y0, yp0).  NULL if out of memory or if
+ * IDA refuses the setup (the message says which).  The Jacobian callback
+ * must set every entry of the band (and of the border): the matrix holds the
+ * last LU factors when it is called. */
 whirl_dae *whirl_dae_alloc(const whirl_dae_problem *p, double t0, const double *y0,
                            const double *yp0);
 void whirl_dae_free(whirl_dae *d);

@@ -25,6 +25,7 @@ typedef struct {
   double rtol, atol;            /* IDA tolerances on the positions (units of L) */
   double steady_tol;            /* > 0: stop once max|xdot| <= steady_tol max|v| */
   double t_start;               /* start time (0; a resumed run starts later) */
+  int resumed;                  /* 1: a resumed run, whose frame at t_start is stored */
   int pin;                      /* 1: actuation A, the couple below on the pin */
   double txy;                   /* its nominal amplitude T_xy over kappa/L */
 } whirl_dyn_config;

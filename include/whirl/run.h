@@ -18,6 +18,7 @@ typedef struct {
   double t_final;        /* simulated time reached [s] */
   int frames;            /* frames stored */
   int steady;            /* 1 if stopped by numerics.steady_tol */
+  const char *integrator; /* rod runs: what integrated them (a static string) */
 } whirl_run_result;
 
 /* Progress of a long run: fraction of t_end done, simulated time [s], and

@@ -42,7 +42,7 @@ typedef struct {
   double rtol, atol; /* [numerics] */
   double t_end;      /* [numerics] t_end [s]; 0 = not given (3 tau) */
   double steady_tol; /* [numerics] steady_tol: stop once this steady; 0 = off */
-  double step;       /* [numerics] step [s]: fixed step of torque-driven runs; 0 = tau/400 */
+  double step;       /* [numerics] step [s]: backward Euler for axial_torque; 0 = IDA */
   double torque;     /* [drive] torque [N m]: axial (axial_torque) or the amplitude T_xy
                       * (transverse_torque); 0 = not given */
   double tz;         /* [drive] tz: the same over kappa/L; 0 = not given */

@@ -10,6 +10,7 @@
 #ifndef WHIRL_TORQUE_H
 #define WHIRL_TORQUE_H
 
+#include "whirl/bordered.h"
 #include "whirl/dynamics.h"
 #include "whirl/rod.h"
 
@@ -43,5 +44,13 @@ int whirl_torque_run_schedule(whirl_rod *rod, const whirl_dyn_config *c, double 
  * the schedule's last point; y, *omega, *phi end as the final state. */
 int whirl_torque_dae_run(whirl_rod *rod, const whirl_dyn_config *c, double *y, double *omega,
                          double *phi, whirl_torque_output out, void *ctx, whirl_dyn_stats *stats);
+
+/* The DAE of whirl_torque_dae_run, for its tests: unknowns (y, phi, Omega),
+ * n + 2 of them (n = whirl_rod_size); the residual, and its Jacobian dF/dy +
+ * cj dF/dydot into a bordered matrix of band size n + 1 (whirl/bordered.h). */
+int whirl_torque_dae_residual(whirl_rod *rod, const whirl_dyn_config *c, double t,
+                              const double *y, const double *yp, double *r);
+int whirl_torque_dae_jacobian(whirl_rod *rod, const whirl_dyn_config *c, double t, double cj,
+                              const double *y, const double *yp, whirl_bordered *jac);
 
 #endif

@@ -201,12 +201,14 @@ int whirl_dyn_run(whirl_rod *rod, const whirl_dyn_config *c, double *y, whirl_dy
   if (dae == NULL) {
     free(yp);
     free(id);
-    WHIRL_FAIL(WHIRL_ENUMERIC, "dynamics: cannot set up IDA (%s)", whirl_error_message());
+    char why[512]; /* the message is rewritten from itself: copy it first */
+    snprintf(why, sizeof why, "%s", whirl_error_message());
+    WHIRL_FAIL(WHIRL_ENUMERIC, "dynamics: cannot set up IDA (%s)", why);
   }
   double t = c->t_start;
   const double last_kink = c->nsched > 0 ? c->sched_t[c->nsched - 1] : 0;
   /* a resumed run does not store its first frame again */
-  int stop = c->t_start > 0 ? 0 : emit(out, ctx, rod, c, 0, y, yp, &s);
+  int stop = c->resumed ? 0 : emit(out, ctx, rod, c, c->t_start, y, yp, &s);
   const int k0 = 1 + (int)floor(c->t_start / c->interval * (1 + 1e-12));
   for (int k = k0; !stop && st == WHIRL_OK && t < c->t_end; k++) {
     const double tout = fmin(c->t_end, k * c->interval);

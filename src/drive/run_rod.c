@@ -25,6 +25,9 @@ typedef struct {
   double *time, *r, *tension, *twist, *obs[5], *angle, *rate, *drift, *torque, *tilt;
   int has_twist;
   double *x; /* one frame's positions, rotating frame */
+  double *last_y; /* the state of the last frame collected, and its time, rate, angle */
+  double last_t, last_omega, last_phi;
+  int have_last;
   whirl_progress_fn progress;
   void *pctx;
   double applied;   /* the applied torque of the frame being collected */
@@ -93,6 +96,11 @@ static int collect(void *ctx, const whirl_dyn_frame *f)
   }
   const int k = fr->n++;
   const double c = cos(f->phi), s = sin(f->phi);
+  memcpy(fr->last_y, f->y, (size_t)whirl_rod_size(fr->rod) * sizeof *f->y);
+  fr->last_t = f->t;
+  fr->last_omega = f->omega;
+  fr->last_phi = f->phi;
+  fr->have_last = 1;
   whirl_rod_positions(fr->rod, f->y, fr->x);
   for (int i = 0; i < fr->nodes; i++) { /* to the lab frame */
     const double *p = fr->x + 3 * i;
@@ -146,6 +154,7 @@ static void frames_free(frames *fr)
   free(fr->torque);
   free(fr->tilt);
   free(fr->x);
+  free(fr->last_y);
   for (int k = 0; k < 5; k++) {
     free(fr->obs[k]);
   }
@@ -206,17 +215,30 @@ static int append_series(frames *fr)
 
 /* Frames to the file, the state at frame time t (tau) to /checkpoint, flush,
  * and the file under its final name from the first checkpoint on. */
-static int checkpoint(frames *fr, const whirl_dyn_frame *f)
+/* The frames so far to /series and the last frame's state to /checkpoint. */
+static int save_state(frames *fr)
 {
   const size_t n = (size_t)whirl_rod_size(fr->rod);
   int st;
-  if ((st = append_series(fr)) || (st = whirl_h5_replace(fr->h, "/checkpoint/y", 1, &n, f->y, NULL,
-                                                         "the state in the clamp's frame")) ||
-      (st = whirl_h5_attr_double(fr->h, "/checkpoint", "t", f->t)) ||
-      (st = whirl_h5_attr_double(fr->h, "/checkpoint", "omega", f->omega)) ||
-      (st = whirl_h5_attr_double(fr->h, "/checkpoint", "phi", f->phi)) ||
-      (st = whirl_h5_attr_int(fr->h, "/checkpoint", "frames", fr->flushed)) ||
-      (st = whirl_h5_flush(fr->h)) || (st = whirl_h5_publish(fr->h))) {
+  if ((st = append_series(fr)) || !fr->have_last) {
+    return st;
+  }
+  if ((st = whirl_h5_replace(fr->h, "/checkpoint/y", 1, &n, fr->last_y, NULL,
+                             "the state in the clamp's frame")) ||
+      (st = whirl_h5_attr_double(fr->h, "/checkpoint", "t", fr->last_t)) ||
+      (st = whirl_h5_attr_double(fr->h, "/checkpoint", "omega", fr->last_omega)) ||
+      (st = whirl_h5_attr_double(fr->h, "/checkpoint", "phi", fr->last_phi)) ||
+      (st = whirl_h5_attr_int(fr->h, "/checkpoint", "frames", fr->flushed))) {
+    return st;
+  }
+  return WHIRL_OK;
+}
+
+static int checkpoint(frames *fr, const whirl_dyn_frame *f)
+{
+  int st;
+  (void)f; /* collect() has kept it as the last frame */
+  if ((st = save_state(fr)) || (st = whirl_h5_flush(fr->h)) || (st = whirl_h5_publish(fr->h))) {
     return st;
   }
   fr->last_ckpt = now();
@@ -243,7 +265,8 @@ static int write_solver(whirl_h5 *h, const whirl_run_result *res)
   if ((st = whirl_h5_attr_double(h, "/solver", "wall_time", res->wall_time)) ||
       (st = whirl_h5_attr_double(h, "/solver", "max_drift", res->max_drift)) ||
       (st = whirl_h5_attr_double(h, "/solver", "t_final", res->t_final)) ||
-      (st = whirl_h5_attr_string(h, "/solver", "integrator", "SUNDIALS IDA (BDF), banded LU"))) {
+      (st = whirl_h5_attr_string(h, "/solver", "integrator",
+                                 res->integrator ? res->integrator : "none (no step taken)"))) {
     return st;
   }
   return WHIRL_OK;
@@ -272,7 +295,8 @@ static int close_rod(const whirl_scene *sc, const char *out_path, frames *fr,
                      const whirl_run_result *res, int complete)
 {
   int st;
-  if ((st = append_series(fr)) || (st = whirl_output_observables(fr->h, &res->obs, &sc->phys)) ||
+  /* the last frame's state too: a finished or stopped file can be resumed */
+  if ((st = save_state(fr)) || (st = whirl_output_observables(fr->h, &res->obs, &sc->phys)) ||
       (st = write_solver(fr->h, res)) ||
       (st = whirl_h5_attr_int(fr->h, "/", "complete", complete))) {
     whirl_h5_commit(fr->h);
@@ -423,8 +447,9 @@ static int resume_from(const char *out_path, frames *fr, double *y, int n, whirl
   }
   if ((st = whirl_h5_read(out_path, "/checkpoint/y", y, (size_t)n, &got)) != WHIRL_OK ||
       (st = whirl_h5_read_attr_double(out_path, "/checkpoint", "t", &t)) != WHIRL_OK) {
-    return whirl_error_set(WHIRL_EINVAL, "%s: no checkpoint to resume from (%s)", out_path,
-                           whirl_error_message());
+    char why[512]; /* the message is rewritten from itself: copy it first */
+    snprintf(why, sizeof why, "%s", whirl_error_message());
+    return whirl_error_set(WHIRL_EINVAL, "%s: no checkpoint to resume from (%s)", out_path, why);
   }
   if (got != (size_t)n) {
     WHIRL_FAIL(WHIRL_EINVAL, "%s: the checkpoint has %zu unknowns, the scene %d", out_path, got, n);
@@ -480,6 +505,17 @@ static int resume_from(const char *out_path, frames *fr, double *y, int n, whirl
   fr->n = (int)nt;
   fr->base = fr->flushed = 0;
   cfg->t_start = t;
+  cfg->resumed = 1;
+  if (!fr->torque_mode) { /* the prescribed rate and angle, from the schedule */
+    *omega = whirl_dyn_rate(cfg, t);
+    *phi = whirl_dyn_angle(cfg, t);
+  }
+  /* the checkpoint is the last frame's state until the run makes new ones */
+  memcpy(fr->last_y, y, (size_t)n * sizeof *y);
+  fr->last_t = t;
+  fr->last_omega = *omega;
+  fr->last_phi = *phi;
+  fr->have_last = 1;
   return WHIRL_OK;
 }
 
@@ -544,8 +580,9 @@ static int run_rod(const whirl_scene *sc, const char *out_path, const char *comm
     cfg.sp = sc->tz != 0 ? sc->tz : sc->torque / p->torque_scale;
   }
   fr.x = malloc(3 * (size_t)fr.nodes * sizeof *fr.x);
+  fr.last_y = malloc((size_t)(n > 0 ? n : 1) * sizeof *fr.last_y);
   int st = WHIRL_OK;
-  if (rod == NULL || y == NULL || fr.x == NULL) {
+  if (rod == NULL || y == NULL || fr.x == NULL || fr.last_y == NULL) {
     st = whirl_error_set(WHIRL_ENOMEM, "run: no memory for a rod of %d segments", sc->segments);
   } else if (resume) {
     st = resume_from(out_path, &fr, y, n, &cfg, &om, &phi);
@@ -569,6 +606,10 @@ static int run_rod(const whirl_scene *sc, const char *out_path, const char *comm
   if (st == WHIRL_OK) {
     whirl_dyn_stats ds = {0};
     fr.last_ckpt = now();
+    res->integrator = fr.torque_mode && sc->step > 0
+                          ? "backward Euler (fixed step, halved where Newton fails), bordered LU"
+                      : fr.torque_mode ? "SUNDIALS IDA (BDF), bordered banded LU (LAPACK)"
+                                       : "SUNDIALS IDA (BDF), banded LU (LAPACK)";
     if (fr.torque_mode && sc->step > 0) { /* fixed-step backward Euler */
       const double h = sc->step / p->tau;
       st = whirl_torque_run_schedule(rod, &cfg, h, y, &om, collect_torque, &fr);

@@ -246,6 +246,25 @@ static int tdae_jac(void *ctx, double t, double cj, const double *y, const doubl
   return 0;
 }
 
+int whirl_torque_dae_residual(whirl_rod *rod, const whirl_dyn_config *c, double t,
+                              const double *y, const double *yp, double *r)
+{
+  const int n = whirl_rod_size(rod);
+  tdae d = {rod, c, n, NULL, NULL};
+  return tdae_res(&d, t, y, yp, r);
+}
+
+int whirl_torque_dae_jacobian(whirl_rod *rod, const whirl_dyn_config *c, double t, double cj,
+                              const double *y, const double *yp, whirl_bordered *jac)
+{
+  const int n = whirl_rod_size(rod);
+  tdae d = {rod, c, n, malloc((size_t)n * sizeof *d.r1), malloc((size_t)n * sizeof *d.gyp)};
+  const int st = d.r1 && d.gyp ? tdae_jac(&d, t, cj, y, yp, jac) : WHIRL_ENOMEM;
+  free(d.r1);
+  free(d.gyp);
+  return st;
+}
+
 static void tdae_describe(void *ctx, int i, char *buf, int cap)
 {
   const tdae *d = ctx;
@@ -285,22 +304,30 @@ static double tnext_stop(const whirl_dyn_config *c, double t)
  * first-order error O(PRESTEP^2) in the first 2 PRESTEP of the run. */
 #define PRESTEP 1e-4
 
+/* The presteps' length: PRESTEP, or less, so that both fit well before the
+ * first output time and the end. */
+static double prestep(const whirl_dyn_config *c)
+{
+  return fmin(PRESTEP, fmin(c->interval, c->t_end - c->t_start) / 100);
+}
+
 static int presteps(whirl_rod *rod, const whirl_dyn_config *c, double *yy, double *yp,
                     double *omega, double *phi, double *t)
 {
+  const double h = prestep(c);
   const int n = whirl_rod_size(rod);
   torq w;
   int st = torq_alloc(&w, rod);
   torque_law law = {0, 0, c};
   double om = *omega, ph = *phi;
   for (int k = 0; k < 2 && st == WHIRL_OK; k++) {
-    if (adaptive_step(&w, &law, *t, PRESTEP, yy, &om, &ph, 0) != 0) {
+    if (adaptive_step(&w, &law, *t, h, yy, &om, &ph, 0) != 0) {
       st = whirl_error_set(WHIRL_ENUMERIC,
                            "torque run: no balanced start at t = %.6g tau (backward Euler failed "
                            "even with steps of %.3g tau)",
-                           *t, PRESTEP / 4096);
+                           *t, h / 4096);
     }
-    *t += PRESTEP;
+    *t += h;
   }
   if (st == WHIRL_OK) {
     memcpy(yp, w.yp, (size_t)n * sizeof *yp);
@@ -334,11 +361,15 @@ int whirl_torque_dae_run(whirl_rod *rod, const whirl_dyn_config *c, double *y, d
   }
   memcpy(yy, y, (size_t)n * sizeof *y);
   double t = c->t_start;
-  if (out != NULL && c->t_start == 0) { /* the given state; its rate is not yet balanced */
-    whirl_torque_frame f = {0, *omega, yy, whirl_dyn_rate(c, 0), *phi, NULL};
+  if (out != NULL && !c->resumed) { /* the given state; its rate is not yet balanced */
+    whirl_torque_frame f = {t, *omega, yy, whirl_dyn_rate(c, t), *phi, NULL};
     if (out(ctx, &f)) {
       goto done;
     }
+  }
+  if (c->t_end - t <= 1e-12 * fabs(c->t_end)) { /* nothing to integrate (a finished run resumed) */
+    s.t_final = t;
+    goto done;
   }
   if ((st = presteps(rod, c, yy, yp, omega, phi, &t)) != WHIRL_OK) {
     goto done;
@@ -349,8 +380,10 @@ int whirl_torque_dae_run(whirl_rod *rod, const whirl_dyn_config *c, double *y, d
   whirl_dae_problem p = {m,  bw,      bw,      tdae_res, NULL,   &d,           id,
                          c->rtol, c->atol, 1e3, 500000, tdae_describe, tdae_jac};
   if ((dae = whirl_dae_alloc(&p, t, yy, yp)) == NULL ||
-      whirl_dae_set_init_step(dae, PRESTEP) != WHIRL_OK) {
-    st = whirl_error_set(WHIRL_ENUMERIC, "torque run: cannot set up IDA (%s)", whirl_error_message());
+      whirl_dae_set_init_step(dae, prestep(c)) != WHIRL_OK) {
+    char why[512]; /* the message is rewritten from itself: copy it first */
+    snprintf(why, sizeof why, "%s", whirl_error_message());
+    st = whirl_error_set(WHIRL_ENUMERIC, "torque run: cannot set up IDA (%s)", why);
     goto done;
   }
   int stop = 0;
@@ -372,6 +405,7 @@ int whirl_torque_dae_run(whirl_rod *rod, const whirl_dyn_config *c, double *y, d
     }
   }
   whirl_dae_get_stats(dae, &s.dae);
+  s.dae.steps += 2; /* the presteps */
   s.t_final = t;
   memcpy(y, yy, (size_t)n * sizeof *y);
   *omega = yy[n + 1];

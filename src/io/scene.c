@@ -760,6 +760,11 @@ static int check_transverse(const whirl_scene *sc)
                     namp ? "give only one of drive.torque, drive.txy"
                          : "required key missing with drive.mode = transverse_torque (or drive.txy)");
   }
+  if (whirl_scene_find(sc, "drive.torque") != NULL && !(sc->torque > 0)) {
+    return fail_key(sc, "drive.torque",
+                    "the amplitude of the transverse torques must be > 0 N m (got %g; the sense of "
+                    "rotation is the sign of the rate)", sc->torque);
+  }
   return WHIRL_OK;
 }
 

@@ -154,10 +154,20 @@ static int jac_cb(realtype t, realtype cj, N_Vector y, N_Vector yp, N_Vector r, 
   return d->p.jac(d->p.ctx, t, cj, N_VGetArrayPointer(y), N_VGetArrayPointer(yp), d->jac);
 }
 
+/* IDA's name for a return flag, into buf (IDAGetReturnFlagName mallocs it). */
+static const char *flag_name(int flag, char *buf, size_t cap)
+{
+  char *name = IDAGetReturnFlagName(flag);
+  snprintf(buf, cap, "%s", name ? name : "unknown flag");
+  free(name);
+  return buf;
+}
+
 static int check(int flag, const char *what)
 {
   if (flag < 0) {
-    WHIRL_FAIL(WHIRL_ENUMERIC, "IDA: %s failed: %s", what, IDAGetReturnFlagName(flag));
+    char name[64];
+    WHIRL_FAIL(WHIRL_ENUMERIC, "IDA: %s failed: %s", what, flag_name(flag, name, sizeof name));
   }
   return WHIRL_OK;
 }
@@ -186,11 +196,13 @@ whirl_dae *whirl_dae_alloc(const whirl_dae_problem *p, double t0, const double *
 {
   whirl_dae *d = calloc(1, sizeof *d);
   if (d == NULL) {
+    whirl_error_set(WHIRL_ENOMEM, "IDA: no memory for %d unknowns", p->n);
     return NULL;
   }
   d->p = *p;
   if (SUNContext_Create(NULL, &d->sun) != 0) {
     free(d);
+    whirl_error_set(WHIRL_ENOMEM, "IDA: cannot create a SUNDIALS context");
     return NULL;
   }
   const sunindextype n = p->n;
@@ -205,13 +217,11 @@ whirl_dae *whirl_dae_alloc(const whirl_dae_problem *p, double t0, const double *
   }
   d->a = whirl_matrix(d, d->sun);
   d->ida = IDACreate(d->sun);
-  if (!d->y || !d->yp || !d->id || !d->atol || !d->a || (!d->jac && !d->bd) || !d->ida) {
-    whirl_dae_free(d);
-    return NULL;
-  }
   d->ls = whirl_solver(d->sun);
-  if (d->ls == NULL) {
+  if (!d->y || !d->yp || !d->id || !d->atol || !d->a || (!d->jac && !d->bd) || !d->ida ||
+      !d->ls) {
     whirl_dae_free(d);
+    whirl_error_set(WHIRL_ENOMEM, "IDA: no memory for %d unknowns", p->n);
     return NULL;
   }
   memcpy(N_VGetArrayPointer(d->y), y0, (size_t)n * sizeof *y0);
@@ -268,13 +278,15 @@ int whirl_dae_reinit(whirl_dae *d, double t0, const double *y0, const double *yp
 static int failure(whirl_dae *d, int flag)
 {
   realtype h = 0, tc = 0;
+  char fname[64];
   IDAGetLastStep(d->ida, &h);
   IDAGetCurrentTime(d->ida, &tc);
+  flag_name(flag, fname, sizeof fname);
   const char *why = flag == IDA_ERR_FAIL      ? "the local error test failed repeatedly"
                     : flag == IDA_CONV_FAIL   ? "Newton's iteration failed to converge repeatedly"
                     : flag == IDA_REP_RES_ERR ? "the residual was not finite, repeatedly"
                     : flag == IDA_TOO_MUCH_WORK ? "too many steps"
-                                                : IDAGetReturnFlagName(flag);
+                                                : fname;
   char where[320] = "";
   N_Vector ele = N_VClone(d->y), ewt = N_VClone(d->y);
   if (ele != NULL && ewt != NULL && IDAGetEstLocalErrors(d->ida, ele) == IDA_SUCCESS &&
@@ -324,7 +336,7 @@ static int failure(whirl_dae *d, int flag)
   N_VDestroy(ele);
   N_VDestroy(ewt);
   WHIRL_FAIL(WHIRL_ENUMERIC, "IDA gave up at t = %.6g tau with step %.3g: %s (%s)%s", tc, h, why,
-             IDAGetReturnFlagName(flag), where);
+             fname, where);
 }
 
 int whirl_dae_advance(whirl_dae *d, double tout, double tstop, double *t, double *y, double *yp)
