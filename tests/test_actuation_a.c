@@ -221,6 +221,16 @@ TEST(neutral_mode_of_the_linear_model)
     whirl_steady_free(sd);
   }
   CHECK(g[0] > 0, "growth %g", g[0]);
+  /* at Sp 0.01 and tilt 1.7 deg the growth, ~1e-9 per tau (tilt^2 Sp^2 times
+   * the 0.03 of Sp 1), is below the rounding level 20 eps N^4 = 1.1e-8 of
+   * N = 40: the flag must say so (2) rather than guess a sign */
+  whirl_steady *sd = pinned(40, 0.01, 1e-4);
+  if (sd != NULL) {
+    double l0, f0;
+    const int s0 = whirl_rate_stability(whirl_steady_rod(sd), 0.01, whirl_steady_state(sd), &l0, &f0);
+    CHECK(s0 == 2, "Sp 0.01: stable %d with growth %g", s0, l0);
+    whirl_steady_free(sd);
+  }
   CHECK_CLOSE(g[1] / g[0], 4, 1e-3, 0);
   CHECK_CLOSE(f[0], 10, 1e-4, 0);
   printf("  measured: growth %.4g, %.4g (ratio %.5f); frequency %.7g at Sp 10\n", g[0], g[1],

@@ -54,8 +54,10 @@ int whirl_torque_stability(whirl_rod *rod, double omega, const double *y, double
 
 /* The stability of the steady state y at rate omega under the prescribed
  * rate, or under the prescribed couple if the rod has a pin (actuation A):
- * 1 stable, 0 unstable, < 0 on failure; *lead gets the largest Re lambda
- * (1/tau) and *lead_im (may be NULL) its |Im lambda|. */
+ * 1 stable, 0 unstable, 2 neither resolved (|Re lambda| below 20 eps N^4 per
+ * tau, the level to which rounding in the Jacobian moves a near-neutral
+ * eigenvalue: the pin's precession at Sp << 1), < 0 on failure; *lead gets
+ * the largest Re lambda (1/tau) and *lead_im (may be NULL) its |Im lambda|. */
 int whirl_rate_stability(whirl_rod *rod, double omega, const double *y, double *lead,
                          double *lead_im);
 

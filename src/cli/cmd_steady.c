@@ -95,7 +95,8 @@ int whirl_cmd_steady(int argc, char **argv)
       (cli_opt){"--actuation", "speed|A", "-", "speed",
                 "A: a pin driven by two transverse torques, of the amplitude Txy the linear model "
                 "needs for --psi (prints the resulting tilt, and the growth rate of the "
-                "precession the pin lets loose: stable = 0 when it grows)",
+                "precession the pin lets loose: stable = 0 when it grows, 1 when it decays, 2 "
+                "when |growth| is below the rounding level 20 eps N^4)",
                 OPT_STRING, &actuation, 0};
   opts[CLI_PROBLEM_NOPTS + 3] =
       (cli_opt){"--txy", "MIN:MAX:COUNT", "-", "",

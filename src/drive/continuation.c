@@ -4,6 +4,7 @@
 #include "whirl/continuation.h"
 
 #include <assert.h>
+#include <float.h>
 #include <lapacke.h>
 #include <math.h>
 #include <stdlib.h>
@@ -532,7 +533,12 @@ int whirl_rate_stability(whirl_rod *rod, double omega, const double *y, double *
   }
   si_ctx c = {n, NULL, a, b, NULL};
   if (slow_spectrum(n, ARNOLDI_K, rate_op, &c, lead, &im) == 0) {
-    result = *lead < 0;
+    /* the rounding in R_y (entries ~N^4) moves a near-neutral eigenvalue by
+     * ~4 eps N^4 per tau (measured: the pin's precession at Sp 0.01, by this
+     * and by dense QZ, N = 50 and 100); below 20 eps N^4 the sign is not known */
+    const double segs = (double)n / whirl_rod_block(rod);
+    const double res = 20 * DBL_EPSILON * segs * segs * segs * segs;
+    result = fabs(*lead) <= res ? 2 : *lead < 0;
     if (lead_im) {
       *lead_im = im;
     }
