@@ -24,6 +24,15 @@ expect "not a number" 2 $BIN steady --psi x --no-twist
 expect "steady with twist (the default)" 0 $BIN steady --psi 15 --sp 1:1e3:4 --segments 60
 [ "$(wc -l <"$OUT")" -eq 5 ] && ok "twist sweep rows" || bad "twist sweep rows" "$(wc -l <"$OUT")"
 
+# fine rods: Newton reaches the residual's rounding floor (~eps N^4) and stops
+# there; the discretisation error is second order (differences shrink by ~4)
+for n in 200 400 800; do
+  expect "steady at N = $n" 0 $BIN steady --no-twist --psi 15 --sp 100:100:1 --segments $n
+  awk -F'\t' 'NR == 2 { print $2 }' "$OUT" > "$TMPD/fz$n"
+done
+paste "$TMPD/fz200" "$TMPD/fz400" "$TMPD/fz800" | awk '{ d1 = $2 - $1; d2 = $3 - $2; r = d1 / d2; exit !(r > 3 && r < 5) }' \
+  && ok "N = 200, 400, 800: Fz converges at second order (difference ratio in (3, 5))" || bad "fine rods" "$(paste "$TMPD/fz200" "$TMPD/fz400" "$TMPD/fz800")"
+
 # actuation A: a pin driven by the transverse torque amplitude the linear
 # model needs for psi; at psi = 1 degree the rod's tilt and thrust are the
 # linear ones to O(psi^2) and O(1/N^2) (the tilt: second-order tangent)

@@ -100,6 +100,22 @@ static int solve_at(whirl_steady *st, double sp)
   return rc;
 }
 
+/* Above N ~ 1000 the residual's rounding floor (~eps N^4 of the bending
+ * forces: 1.7e-3 at N = 800, 2.7e-2 at 1600, measured as eps |J|_inf) leaves
+ * Newton no room: say so rather than suggest more segments. */
+static const char *too_fine(const whirl_steady *st)
+{
+  const double n = (double)st->n / whirl_rod_block(st->rod);
+  return n > 1000 ? "; with more than about 1000 segments the residual's rounding floor (eps N^4) "
+                    "is too high for Newton: use fewer --segments"
+                  : "";
+}
+
+static const char *advice(const whirl_steady *st)
+{
+  return *too_fine(st) ? too_fine(st) + 2 : "more --segments or smaller Sp steps may help";
+}
+
 int whirl_steady_goto(whirl_steady *st, double sp)
 {
   if (!(sp > 0 && isfinite(sp))) {
@@ -110,8 +126,8 @@ int whirl_steady_goto(whirl_steady *st, double sp)
     if (solve_at(st, s0) != WHIRL_OK) {
       char why[512];
       snprintf(why, sizeof why, "%s", whirl_error_message());
-      WHIRL_FAIL(WHIRL_ENUMERIC, "steady: no solution from the straight rod at Sp = %g: %s", s0,
-                 why);
+      WHIRL_FAIL(WHIRL_ENUMERIC, "steady: no solution from the straight rod at Sp = %g: %s%s", s0,
+                 why, too_fine(st));
     }
   }
   double step = log(sp / st->sp), done = 0;
@@ -133,8 +149,8 @@ int whirl_steady_goto(whirl_steady *st, double sp)
     if (fabs(step) < 1e-4 * fmax(first, 1e-3)) {
       WHIRL_FAIL(WHIRL_ENUMERIC,
                  "steady: Newton failed at Sp = %.6g coming from Sp = %.6g (max residual %.3g); "
-                 "more --segments or smaller Sp steps may help",
-                 target, st->sp, st->total.residual);
+                 "%s",
+                 target, st->sp, st->total.residual, advice(st));
     }
   }
   (void)done;

@@ -2,16 +2,23 @@
  * LAPACK banded LU, backtracking on the 2-norm of the residual). */
 #include "whirl/newton.h"
 
+#include <float.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "whirl/error.h"
 
-/* When the line search cannot lower F, the iterate is accepted if the Newton
- * step is below FLOOR_STEP (relative) and F below FLOOR_RES: F has reached
- * the rounding floor of its evaluation (for the rod ~1e-16 N^4 of the bending
- * forces: 5e-7 at N = 200), and no step can do better. */
+/* The rounding floor of F: evaluated in floating point, F(y) carries errors
+ * of about eps |J| |y| (its terms are of the size of the Jacobian's entries
+ * times y, and cancel).  Measured on the rod (max |F| at convergence against
+ * eps |J|_inf): 0.04, 0.06, 0.06 at N = 100, 200, 400 (|J| ~ N^4: the floor is
+ * 1.8e-8, 4.2e-7, 6.7e-6).  When the line search cannot lower F, the iterate
+ * is accepted if F is below FLOOR_FACTOR times eps |J|_inf (1 + |y|_inf)
+ * (and the step below FLOOR_STEP, relative, or F below FLOOR_RES): no step
+ * can do better.  A trial point whose F is itself at the floor is accepted
+ * by the line search, whose decrease test is meaningless there. */
+#define FLOOR_FACTOR 1.0
 #define FLOOR_STEP 1e-6
 #define FLOOR_RES 1e-4
 
@@ -65,6 +72,21 @@ static double norm_inf(const double *v, int n)
   return m;
 }
 
+/* max row sum of |J| (before factoring). */
+static double band_norm_inf(whirl_band *m)
+{
+  double best = 0;
+  for (int i = 0; i < m->n; i++) {
+    double row = 0;
+    const int j0 = i - m->kl > 0 ? i - m->kl : 0, j1 = i + m->ku < m->n - 1 ? i + m->ku : m->n - 1;
+    for (int j = j0; j <= j1; j++) {
+      row += fabs(*whirl_band_at(m, i, j));
+    }
+    best = fmax(best, row);
+  }
+  return best;
+}
+
 static double norm2sq(const double *v, int n)
 {
   double s = 0;
@@ -106,6 +128,7 @@ int whirl_newton_solve(whirl_newton *nw, whirl_resfn f, whirl_jacfn jacobian, vo
       return st;
     }
     s.jacobian_evals++;
+    const double floor = FLOOR_FACTOR * DBL_EPSILON * band_norm_inf(nw->jac) * (1 + norm_inf(y, n));
     if ((st = whirl_band_factor(nw->jac)) != WHIRL_OK) {
       return st;
     }
@@ -132,10 +155,11 @@ int whirl_newton_solve(whirl_newton *nw, whirl_resfn f, whirl_jacfn jacobian, vo
       st = f(ctx, nw->yt, nw->rt);
       s.residual_evals++;
       const double ft2 = st == 0 ? norm2sq(nw->rt, n) : HUGE_VAL;
-      accepted = ft2 <= (1 - 1e-4 * alpha) * f2 || (ft2 <= f2 && norm_inf(nw->rt, n) < fn);
+      accepted = ft2 <= (1 - 1e-4 * alpha) * f2 || (ft2 <= f2 && norm_inf(nw->rt, n) < fn) ||
+                 (st == 0 && norm_inf(nw->rt, n) <= floor);
     }
     s.iterations++;
-    if (!accepted && full <= FLOOR_STEP * (1 + norm_inf(y, n)) && fn <= FLOOR_RES) {
+    if (!accepted && (fn <= floor || (full <= FLOOR_STEP * (1 + norm_inf(y, n)) && fn <= FLOOR_RES))) {
       break; /* F cannot decrease further: its rounding floor is reached */
     }
     if (!accepted) {
