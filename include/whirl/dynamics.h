@@ -56,6 +56,14 @@ double whirl_dyn_angle(const whirl_dyn_config *c, double t);
 double whirl_dyn_unsteadiness(const whirl_rod *rod, double omega, const double *y,
                               const double *yp);
 
+/* The schedule's next point after t that lies before c->t_end, or t_end:
+ * where the equations have a kink and the integrator must stop. */
+double whirl_dyn_next_stop(const whirl_dyn_config *c, double t);
+
+/* Unknown i of the rod as a place on it ("node 3 of 40 (s = 0.075 L), z"),
+ * for failure messages. */
+void whirl_dyn_describe(const whirl_rod *rod, int i, char *buf, int cap);
+
 /* Consistent rates for state y (tensions in y are replaced): solves the
  * saddle-point system of whirl_rod_rate_residual; yp gets xdot, 0 for the
  * tensions. */

@@ -104,16 +104,14 @@ int whirl_cmd_continue(int argc, char **argv)
   if (pb.sp.parts == 3 || !(pb.sp.max > pb.sp.min)) {
     return cli_bad(&spec, "--sp", "give MIN:MAX with MIN < MAX");
   }
-  if (segments < 2 || segments > 100000) {
-    return cli_bad(&spec, "--segments", "%d: need 2 <= N <= 100000", segments);
+  whirl_rod_params rp;
+  if ((st = cli_problem_rod(&spec, &pb, segments, !no_twist, &rp)) != 0) {
+    return st;
   }
   whirl_tsv_observables_header(stdout, "stable");
   if (linear) {
     return linear_branch(&pb, folds);
   }
-  const double g = log(pb.slenderness);
-  whirl_rod_params rp = {segments, !no_twist, pb.ratio, pb.psi, pb.eccentricity, 2.0 / 3.0,
-                         (g + 0.5) / (pb.slenderness * pb.slenderness)};
   print_ctx pc = {folds};
   whirl_continuation_stats cs;
   if ((st = whirl_continue(&rp, pb.sp.min, pb.sp.max, print_point, &pc, &cs)) != WHIRL_OK) {

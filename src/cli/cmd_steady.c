@@ -53,7 +53,6 @@ static int steady_a(const whirl_rod_params *rp, const cli_problem *pb, const cli
     }
     const double m[3] = {amp, 0, 0};
     whirl_rod *rod = whirl_steady_rod(sd);
-    whirl_rod_set_pin(rod, m);
     if (whirl_steady_pinned(sd, sp, m) != WHIRL_OK) {
       fflush(stdout);
       fprintf(stderr, "whirl steady: %s\n", whirl_error_message());
@@ -115,14 +114,10 @@ int whirl_cmd_steady(int argc, char **argv)
   if ((st = cli_problem_check(&spec, &pb)) != 0) {
     return st;
   }
-  if (segments < 2 || segments > 100000) {
-    return cli_bad(&spec, "--segments", "%d: need 2 <= N <= 100000", segments);
+  whirl_rod_params rp;
+  if ((st = cli_problem_rod(&spec, &pb, segments, !no_twist, &rp)) != 0) {
+    return st;
   }
-  /* twist: C = kappa/(1 + nu) with nu = 1/2, and the spin drag of MODEL.md,
-   * zeta_r/(eta_perp L^2) = (a/L)^2 (ln(L/a) + 1/2), from --slenderness */
-  const double g = log(pb.slenderness);
-  whirl_rod_params rp = {segments,    !no_twist, pb.ratio, pb.psi, pb.eccentricity, 2.0 / 3.0,
-                         (g + 0.5) / (pb.slenderness * pb.slenderness)};
   const int act_a = strcmp(actuation, "A") == 0;
   if (!act_a && strcmp(actuation, "speed") != 0) {
     return cli_bad(&spec, "--actuation", "'%s': speed or A", actuation);

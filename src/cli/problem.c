@@ -50,3 +50,15 @@ int cli_problem_check(const cli_spec *spec, cli_problem *pb)
   }
   return 0;
 }
+
+int cli_problem_rod(const cli_spec *spec, const cli_problem *pb, int segments, int twist,
+                    whirl_rod_params *rp)
+{
+  if (segments < 2 || segments > 100000) {
+    return cli_bad(spec, "--segments", "%d: need 2 <= N <= 100000", segments);
+  }
+  const double g = log(pb->slenderness);
+  *rp = (whirl_rod_params){segments,         twist, pb->ratio, pb->psi, pb->eccentricity,
+                           2.0 / 3.0, (g + 0.5) / (pb->slenderness * pb->slenderness)};
+  return 0;
+}

@@ -5,6 +5,7 @@
 #define WHIRL_CLI_PROBLEM_H
 
 #include "cli/opts.h"
+#include "whirl/rod.h"
 
 typedef struct {
   double psi_deg, slenderness, drag_ratio, eccentricity;
@@ -20,5 +21,12 @@ void cli_problem_init(cli_problem *pb, cli_opt opts[CLI_PROBLEM_NOPTS], const ch
 
 /* Validate after cli_parse; prints the error and returns 2 if bad. */
 int cli_problem_check(const cli_spec *spec, cli_problem *pb);
+
+/* The rod of the problem with N segments: checks 2 <= N <= 100000 (prints
+ * the error and returns 2 if not), fills *rp: twist stiffness C = kappa/(1 +
+ * nu) with nu = 1/2, and the spin drag of MODEL.md, zeta_r/(eta_perp L^2) =
+ * (a/L)^2 (ln(L/a) + 1/2), from --slenderness. */
+int cli_problem_rod(const cli_spec *spec, const cli_problem *pb, int segments, int twist,
+                    whirl_rod_params *rp);
 
 #endif

@@ -124,13 +124,18 @@ static int dae_res(void *ctx, double t, const double *y, const double *yp, doubl
 }
 
 /* Unknown i as a place on the rod, for failure messages. */
-static void describe(void *ctx, int i, char *buf, int cap)
+void whirl_dyn_describe(const whirl_rod *rod, int i, char *buf, int cap)
 {
-  const dae_ctx *d = ctx;
-  const int nb = whirl_rod_block(d->rod), b = i / nb, k = i % nb, n = whirl_rod_size(d->rod) / nb;
+  const int nb = whirl_rod_block(rod), b = i / nb, k = i % nb, n = whirl_rod_size(rod) / nb;
   static const char *const what[5] = {"x", "y", "z", "tension", "twist angle"};
   snprintf(buf, (size_t)cap, "node %d of %d (s = %.4g L), %s", b + 1, n, (double)(b + 1) / n,
            k == 3 ? "tension of the segment before it" : what[k]);
+}
+
+static void describe(void *ctx, int i, char *buf, int cap)
+{
+  const dae_ctx *d = ctx;
+  whirl_dyn_describe(d->rod, i, buf, cap);
 }
 
 static int dae_jac(void *ctx, double t, double cj, const double *y, const double *yp,
@@ -155,7 +160,7 @@ double whirl_dyn_unsteadiness(const whirl_rod *rod, double omega, const double *
 }
 
 /* The next kink of the schedule after t (or t_end). */
-static double next_stop(const whirl_dyn_config *c, double t)
+double whirl_dyn_next_stop(const whirl_dyn_config *c, double t)
 {
   for (int k = 0; k < c->nsched; k++) {
     if (c->sched_t[k] > t * (1 + 1e-14) && c->sched_t[k] < c->t_end) {
@@ -214,7 +219,7 @@ int whirl_dyn_run(whirl_rod *rod, const whirl_dyn_config *c, double *y, whirl_dy
     const double tout = fmin(c->t_end, k * c->interval);
     while (st == WHIRL_OK && t < tout * (1 - 1e-14)) {
       /* stop exactly at tout: an interpolated state misses the constraints */
-      st = whirl_dae_advance(dae, tout, fmin(tout, next_stop(c, t)), &t, y, yp);
+      st = whirl_dae_advance(dae, tout, fmin(tout, whirl_dyn_next_stop(c, t)), &t, y, yp);
     }
     if (st != WHIRL_OK) {
       break;

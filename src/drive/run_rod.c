@@ -44,7 +44,7 @@ typedef struct {
   int io_error;
 } frames;
 
-static int checkpoint(frames *fr, const whirl_dyn_frame *f);
+static int checkpoint(frames *fr);
 
 /* A checkpoint (frames appended, the state saved, the file flushed) every
  * CKPT_FRAMES frames or CKPT_WALL seconds: a killed run loses at most that. */
@@ -68,12 +68,16 @@ static int grow(double **p, size_t count)
   return 1;
 }
 
-static int reserve(frames *fr)
+/* Room for need frames (doubling, from 64). */
+static int reserve(frames *fr, size_t need)
 {
-  if (fr->n < fr->cap) {
+  if (need <= (size_t)fr->cap) {
     return 1;
   }
-  const size_t cap = fr->cap ? 2 * (size_t)fr->cap : 64;
+  size_t cap = fr->cap ? 2 * (size_t)fr->cap : 64;
+  while (cap < need) {
+    cap *= 2;
+  }
   int ok = grow(&fr->time, cap) && grow(&fr->r, cap * (size_t)fr->nodes * 3) &&
            grow(&fr->tension, cap * (size_t)fr->segments) && grow(&fr->angle, cap) &&
            grow(&fr->rate, cap) && grow(&fr->drift, cap) && grow(&fr->torque, cap) &&
@@ -90,7 +94,7 @@ static int reserve(frames *fr)
 static int collect(void *ctx, const whirl_dyn_frame *f)
 {
   frames *fr = ctx;
-  if (!reserve(fr)) {
+  if (!reserve(fr, (size_t)fr->n + 1)) {
     fr->oom = 1;
     return 1;
   }
@@ -127,7 +131,7 @@ static int collect(void *ctx, const whirl_dyn_frame *f)
   fr->tilt[k] = fr->pin_mode ? whirl_rod_base_tilt(fr->rod, f->y) : 0;
   if (fr->h != NULL && (k == 0 || fr->n - (fr->flushed - fr->base) >= CKPT_FRAMES ||
                         now() - fr->last_ckpt >= CKPT_WALL)) {
-    if (checkpoint(fr, f) != WHIRL_OK) {
+    if (checkpoint(fr) != WHIRL_OK) {
       fr->io_error = 1;
       return 1;
     }
@@ -160,52 +164,77 @@ static void frames_free(frames *fr)
   }
 }
 
-/* The frames [fr->flushed - fr->base, fr->n) of memory appended to /series. */
-static int append_series(frames *fr)
+/* The datasets of /series for this run, in the order they are written:
+ * path, the frames' array, rank (1: a number per frame) and trailing
+ * dimensions, units, description. */
+typedef struct {
+  const char *path;
+  double *data;
+  int rank;
+  size_t dims[2];
+  const char *units, *description;
+} series_def;
+
+enum { MAX_SERIES = 16 };
+
+static int series_table(const frames *fr, series_def *t)
 {
-  whirl_h5 *h = fr->h;
-  const size_t k = (size_t)(fr->flushed - fr->base), m = (size_t)fr->n - k;
   const size_t nn = (size_t)fr->nodes, ns = (size_t)fr->segments;
-  const size_t r3[2] = {nn, 3}, r2[1] = {ns};
+  int k = 0;
+  t[k++] = (series_def){"/series/time", fr->time, 1, {0, 0}, "s", "output times"};
+  t[k++] = (series_def){"/series/r", fr->r, 3, {nn, 3}, "L",
+                        "node positions x, y, z in the lab frame, [time][node][xyz]"};
+  t[k++] = (series_def){"/series/tension", fr->tension, 2, {ns, 0}, "kappa/L^2",
+                        "tension of each segment (the length constraints' multipliers)"};
+  t[k++] = (series_def){"/series/clamp_angle", fr->angle, 1, {0, 0}, "rad",
+                        "angle of the clamp about z"};
+  t[k++] = (series_def){"/series/clamp_rate", fr->rate, 1, {0, 0}, "rad/s",
+                        "rotation rate of the clamp"};
+  t[k++] = (series_def){"/series/drift", fr->drift, 1, {0, 0}, "1",
+                        "max relative segment-length error"};
+  if (fr->torque_mode) {
+    t[k++] = (series_def){"/series/torque", fr->torque, 1, {0, 0}, "kappa/L",
+                          "axial torque applied to the crank (actuation B)"};
+  }
+  if (fr->pin_mode) {
+    t[k++] = (series_def){"/series/torque", fr->torque, 1, {0, 0}, "kappa/L",
+                          "amplitude T_xy of the transverse torques on the pin (actuation A)"};
+    t[k++] = (series_def){"/series/tilt", fr->tilt, 1, {0, 0}, "rad",
+                          "tilt from z of the tangent at the pin (actuation A)"};
+  }
+  if (fr->has_twist) {
+    t[k++] = (series_def){"/series/twist", fr->twist, 2, {ns, 0}, "rad/L",
+                          "twist density at the vertices (0: between clamp and segment 0)"};
+  }
   static const char *const names[5] = {"/series/Fz", "/series/Tz", "/series/Txy",
                                        "/series/delta", "/series/dtheta"};
   static const char *const units[5] = {"kappa/L^2", "kappa/L", "kappa/L", "L", "rad"};
+  for (int j = 0; j < 5; j++) {
+    t[k++] = (series_def){names[j], fr->obs[j], 1, {0, 0}, units[j], NULL};
+  }
+  return k;
+}
+
+/* Doubles per frame of a series. */
+static size_t series_row(const series_def *d)
+{
+  return d->rank == 1 ? 1 : d->rank == 2 ? d->dims[0] : d->dims[0] * d->dims[1];
+}
+
+/* The frames [fr->flushed - fr->base, fr->n) of memory appended to /series. */
+static int append_series(frames *fr)
+{
+  const size_t k = (size_t)(fr->flushed - fr->base), m = (size_t)fr->n - k;
+  series_def t[MAX_SERIES];
   int st;
   if (m == 0) {
     return WHIRL_OK;
   }
-  if ((st = whirl_h5_append(h, "/series/time", 1, NULL, fr->time + k, m, "s", "output times")) ||
-      (st = whirl_h5_append(h, "/series/r", 3, r3, fr->r + k * nn * 3, m, "L",
-                            "node positions x, y, z in the lab frame, [time][node][xyz]")) ||
-      (st = whirl_h5_append(h, "/series/tension", 2, r2, fr->tension + k * ns, m, "kappa/L^2",
-                            "tension of each segment (the length constraints' multipliers)")) ||
-      (st = whirl_h5_append(h, "/series/clamp_angle", 1, NULL, fr->angle + k, m, "rad",
-                            "angle of the clamp about z")) ||
-      (st = whirl_h5_append(h, "/series/clamp_rate", 1, NULL, fr->rate + k, m, "rad/s",
-                            "rotation rate of the clamp")) ||
-      (st = whirl_h5_append(h, "/series/drift", 1, NULL, fr->drift + k, m, "1",
-                            "max relative segment-length error"))) {
-    return st;
-  }
-  if (fr->torque_mode &&
-      (st = whirl_h5_append(h, "/series/torque", 1, NULL, fr->torque + k, m, "kappa/L",
-                            "axial torque applied to the crank (actuation B)"))) {
-    return st;
-  }
-  if (fr->pin_mode &&
-      ((st = whirl_h5_append(h, "/series/torque", 1, NULL, fr->torque + k, m, "kappa/L",
-                             "amplitude T_xy of the transverse torques on the pin (actuation A)")) ||
-       (st = whirl_h5_append(h, "/series/tilt", 1, NULL, fr->tilt + k, m, "rad",
-                             "tilt from z of the tangent at the pin (actuation A)")))) {
-    return st;
-  }
-  if (fr->has_twist &&
-      (st = whirl_h5_append(h, "/series/twist", 2, r2, fr->twist + k * ns, m, "rad/L",
-                            "twist density at the vertices (0: between clamp and segment 0)"))) {
-    return st;
-  }
-  for (int j = 0; j < 5; j++) {
-    if ((st = whirl_h5_append(h, names[j], 1, NULL, fr->obs[j] + k, m, units[j], NULL))) {
+  const int ns = series_table(fr, t);
+  for (int j = 0; j < ns; j++) {
+    if ((st = whirl_h5_append(fr->h, t[j].path, t[j].rank, t[j].rank > 1 ? t[j].dims : NULL,
+                              t[j].data + k * series_row(&t[j]), m, t[j].units,
+                              t[j].description))) {
       return st;
     }
   }
@@ -234,10 +263,10 @@ static int save_state(frames *fr)
   return WHIRL_OK;
 }
 
-static int checkpoint(frames *fr, const whirl_dyn_frame *f)
+/* save_state (collect() has kept the frame as the last one), flush, publish. */
+static int checkpoint(frames *fr)
 {
   int st;
-  (void)f; /* collect() has kept it as the last frame */
   if ((st = save_state(fr)) || (st = whirl_h5_flush(fr->h)) || (st = whirl_h5_publish(fr->h))) {
     return st;
   }
@@ -469,36 +498,16 @@ static int resume_from(const char *out_path, frames *fr, double *y, int n, whirl
     nt++;
   }
   free(times);
-  fr->n = 0;
-  while (fr->cap < (int)nt && reserve(fr)) {
-    fr->n = fr->cap; /* reserve grows when n reaches cap */
-  }
-  fr->n = 0;
-  if (fr->cap < (int)nt) {
+  if (!reserve(fr, nt)) {
     WHIRL_FAIL(WHIRL_ENOMEM, "%s: no memory for its %zu frames", out_path, nt);
   }
   /* every series back into memory; the file is then written anew (under a
    * temporary name, renamed over this one at the first checkpoint), since a
    * file killed while it was written may read but not take appends */
-  const size_t nn = 3 * (size_t)fr->nodes, ns = (size_t)fr->segments;
-  const struct {
-    const char *path;
-    double *dst;
-    size_t row;
-    int want;
-  } series[] = {
-      {"/series/time", fr->time, 1, 1},          {"/series/r", fr->r, nn, 1},
-      {"/series/tension", fr->tension, ns, 1},   {"/series/clamp_angle", fr->angle, 1, 1},
-      {"/series/clamp_rate", fr->rate, 1, 1},    {"/series/drift", fr->drift, 1, 1},
-      {"/series/Fz", fr->obs[0], 1, 1},          {"/series/Tz", fr->obs[1], 1, 1},
-      {"/series/Txy", fr->obs[2], 1, 1},         {"/series/delta", fr->obs[3], 1, 1},
-      {"/series/dtheta", fr->obs[4], 1, 1},      {"/series/twist", fr->twist, ns, fr->has_twist},
-      {"/series/torque", fr->torque, 1, fr->torque_mode || fr->pin_mode},
-      {"/series/tilt", fr->tilt, 1, fr->pin_mode},
-  };
-  for (size_t k = 0; k < sizeof series / sizeof series[0]; k++) {
-    if (series[k].want && (st = read_rows(out_path, series[k].path, series[k].dst, nt,
-                                          series[k].row)) != WHIRL_OK) {
+  series_def tab[MAX_SERIES];
+  const int nser = series_table(fr, tab);
+  for (int k = 0; k < nser; k++) {
+    if ((st = read_rows(out_path, tab[k].path, tab[k].data, nt, series_row(&tab[k]))) != WHIRL_OK) {
       return st;
     }
   }
@@ -527,7 +536,6 @@ static int pinned_steady(const whirl_rod_params *rp, const whirl_dyn_config *cfg
     WHIRL_FAIL(WHIRL_ENOMEM, "run: no memory for the steady state");
   }
   const double m[3] = {whirl_dyn_couple(cfg, 0), 0, 0};
-  whirl_rod_set_pin(whirl_steady_rod(sd), m);
   int st = whirl_steady_pinned(sd, cfg->sp, m);
   if (st == WHIRL_OK) {
     memcpy(y, whirl_steady_state(sd), (size_t)n * sizeof *y);

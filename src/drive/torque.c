@@ -268,27 +268,13 @@ int whirl_torque_dae_jacobian(whirl_rod *rod, const whirl_dyn_config *c, double 
 static void tdae_describe(void *ctx, int i, char *buf, int cap)
 {
   const tdae *d = ctx;
-  const int nb = whirl_rod_block(d->rod), b = i / nb, k = i % nb, nn = d->n / nb;
-  static const char *const what[5] = {"x", "y", "z", "tension of the segment before it",
-                                      "twist angle"};
   if (i == d->n) {
     snprintf(buf, (size_t)cap, "the crank's angle");
   } else if (i == d->n + 1) {
     snprintf(buf, (size_t)cap, "the crank's rate (torque balance)");
   } else {
-    snprintf(buf, (size_t)cap, "node %d of %d (s = %.4g L), %s", b + 1, nn, (double)(b + 1) / nn,
-             what[k]);
+    whirl_dyn_describe(d->rod, i, buf, cap);
   }
-}
-
-static double tnext_stop(const whirl_dyn_config *c, double t)
-{
-  for (int k = 0; k < c->nsched; k++) {
-    if (c->sched_t[k] > t * (1 + 1e-14) && c->sched_t[k] < c->t_end) {
-      return c->sched_t[k];
-    }
-  }
-  return c->t_end;
 }
 
 /* The start.  Under a massless crank the torque balance is, through the
@@ -392,7 +378,7 @@ int whirl_torque_dae_run(whirl_rod *rod, const whirl_dyn_config *c, double *y, d
   for (int k = k0; !stop && st == WHIRL_OK && t < c->t_end; k++) {
     const double tout = fmin(c->t_end, k * c->interval);
     while (st == WHIRL_OK && t < tout * (1 - 1e-14)) {
-      st = whirl_dae_advance(dae, tout, fmin(tout, tnext_stop(c, t)), &t, yy, yp);
+      st = whirl_dae_advance(dae, tout, fmin(tout, whirl_dyn_next_stop(c, t)), &t, yy, yp);
     }
     if (st == WHIRL_OK && out != NULL) {
       whirl_torque_frame f = {t, yy[n + 1], yy, whirl_dyn_rate(c, t), yy[n], yp};
