@@ -465,15 +465,17 @@ def fig6(exe, out):
     for ax, _, _, tag, _ in panels:
         ax.set_title(titles[tag], fontsize=11)
         ax.legend(fontsize=8, loc="best")
-    # the Sp -> 0 limit: the straight filament, tip at delta_o/L + psi (linear model);
-    # the seed quotes sin(psi) for the anchor on the axis
+    # the Sp -> 0 limit: the straight filament, tip at delta_o/L + psi in the linear
+    # model (its small-angle geometry) and at delta_o/L + sin(psi) for a rigidly tilted
+    # rod (exact geometry; the seed's sin(psi) is this with the anchor on the axis)
     for ax in (axs[0, 0], axs[1, 0]):
         ax.axhline(sc.E + sc.psi, color="C2", lw=0.8, ls=":")
-        ax.axhline(math.sin(sc.psi), color="0.5", lw=0.8, ls=":")
+        ax.axhline(sc.E + math.sin(sc.psi), color="0.5", lw=0.8, ls=":")
         x0 = ax.get_xlim()[0] * 1.3
-        ax.text(x0, sc.E + sc.psi - 0.004, r"$\delta_o/L + \psi$ (straight, $Sp \to 0$)", va="top",
+        ax.text(x0, sc.E + sc.psi - 0.004, r"$\delta_o/L + \psi$ (linear model, $Sp \to 0$)", va="top",
                 fontsize=8, color="C2")
-        ax.text(x0, math.sin(sc.psi) - 0.004, r"$\sin\psi$", va="top", fontsize=8, color="0.4")
+        ax.text(x0, sc.E + math.sin(sc.psi) - 0.004,
+                r"$\delta_o/L + \sin\psi$ (rigidly tilted rod)", va="top", fontsize=8, color="0.4")
     fig.suptitle(r"Seed figure 6: distance of the free end to the axis and wrapping angle, "
                  r"linear model, %s ($L/a = %.4g$, $\psi = %g^\circ$)"
                  % (sc.name, sc.slenderness, sc.psi_deg), fontsize=11)
@@ -946,8 +948,10 @@ def fig_rodA(exe, out, tmp):
 
     ax = axs[1]
     t_lin = np.degrees(fam["Txy_applied"] / unit["Txy"][0])
-    ax.semilogx(fam["Txy_applied"], np.minimum(t_lin, 180), color="k", lw=1.0, ls=":",
-                label=r"linear model: tilt $= T_{xy}/T_{xy}(\psi = 1\,\mathrm{rad})$")
+    # the linear model's tilt grows without bound; a tilt past 90 deg has no meaning
+    lin = t_lin <= 90.0
+    ax.semilogx(fam["Txy_applied"][lin], t_lin[lin], color="k", lw=1.0, ls=":",
+                label=r"linear model: tilt $= T_{xy}/T_{xy}(\psi = 1\,\mathrm{rad})$, up to $90^\circ$")
     plot_stability(ax, fam["Txy_applied"], fam["tilt_deg"], fam["stable"], COL_BEND, 2.0)
     ax.plot([], [], color=COL_BEND, lw=2, label=r"rod at $Sp = %s$, steady: stable / unstable" % sp)
     for t, r in runs:
