@@ -24,7 +24,7 @@ and, with the nonlinear rod (whirl continue, actuation B; L/a = 114.9425, psi = 
                       scenes/actA-sp10.ini): Fz and the tilt against the amplitude T_xy at
                       Sp = 10, stable and unstable steady states, and the runs from rest
 
-Normalisations and signs are those of MODEL.md.  The asymptotes drawn dashed
+Normalisations and signs are those of docs/conventions.md.  The asymptotes drawn dashed
 are the linear model's exact leading terms, with r = eta_par/eta_perp and psi
 in radians.  One line per file written goes to stderr; if whirl fails the
 script stops with its message and a non-zero status.  Needs only the standard
@@ -53,7 +53,7 @@ ROOT = os.path.dirname(HERE)
 sys.path.insert(0, HERE)
 import plot_run  # noqa: E402  (draw_snapshots, shared with the one-run plot)
 
-# axis labels, normalised as in MODEL.md
+# axis labels, normalised as in docs/conventions.md
 LAB = {
     "Sp": r"$Sp = \omega\eta_\perp L^4/\kappa$",
     "Fz": r"$F_z L^2/\kappa$",
@@ -289,7 +289,7 @@ def fig2(exe, out, tmp):
 # ---------------------------------------------------------------- figure 3
 
 def asymptote_coefficients(scene):
-    """Exact leading terms of the linear model, delta_o = 0 (MODEL.md)."""
+    """Exact leading terms of the linear model, delta_o = 0 (docs/conventions.md)."""
     r, p2 = scene.r, scene.psi ** 2
     s8 = math.sin(math.pi / 8)
     return {

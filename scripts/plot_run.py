@@ -5,7 +5,7 @@ usage: /usr/bin/python3 scripts/plot_run.py IN.h5 OUT.png
 
 Reads the HDF5 layout of docs/output.md: /shape/r (frames x points x 3, lengths
 over L, lab frame), /observables (Fz, Tz, Txy, delta, dtheta, normalised as in
-MODEL.md) and the attributes of /params (sp, psi_deg, eccentricity_over_length).
+docs/conventions.md) and the attributes of /params (sp, psi_deg, eccentricity_over_length).
 Missing datasets or attributes are left out of the figure rather than fatal,
 except the shape itself.  The figure is the seed's figure 2(a): the snapshots in
 3-D, with their projections in the (x, y) plane drawn on a plane below the
@@ -25,7 +25,7 @@ from matplotlib import cm  # noqa: E402
 from matplotlib.colors import Normalize  # noqa: E402
 from matplotlib.ticker import MaxNLocator  # noqa: E402
 
-# The observables of MODEL.md, their labels and normalisations.
+# The observables of docs/conventions.md, their labels and normalisations.
 OBSERVABLES = [
     ("Fz", r"$F_z L^2/\kappa$"),
     ("Tz", r"$T_z L/\kappa$"),

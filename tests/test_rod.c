@@ -374,7 +374,7 @@ TEST(reversed_rotation_mirrors)
   CHECK_CLOSE(b.fz, a.fz, 1e-12, 0);
   CHECK_CLOSE(b.tz, -a.tz, 1e-12, 0);
   CHECK_CLOSE(b.dtheta, -a.dtheta, 1e-12, 0);
-  CHECK(a.fz > 0 && a.tz > 0 && a.dtheta < 0, "signs of MODEL.md");
+  CHECK(a.fz > 0 && a.tz > 0 && a.dtheta < 0, "signs of docs/conventions.md");
   whirl_steady_free(st);
   whirl_rod_free(rod);
   free(ym);

@@ -1,5 +1,5 @@
 /* whirl/observables.h: the observables of a steady rotating state, normalised
- * as in ../shared/MODEL.md (forces by kappa/L^2, torques by kappa/L, lengths
+ * as in docs/conventions.md (forces by kappa/L^2, torques by kappa/L, lengths
  * by L, angles in radians).  Shared by the linear model and the rod. */
 #ifndef WHIRL_OBSERVABLES_H
 #define WHIRL_OBSERVABLES_H

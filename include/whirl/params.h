@@ -1,5 +1,5 @@
 /* whirl/params.h: physical parameters of one setup and the quantities derived
- * from them (../shared/MODEL.md, "Parameters" and "Dimensionless groups").
+ * from them (docs/conventions.md, "Parameters" and "Dimensionless groups").
  *
  * Everything here is SI.  whirl_params_derive() fills the derived block from
  * the given block; a derived quantity that the scene overrides (kappa,
@@ -35,7 +35,7 @@ typedef struct {
   double drag_ratio;   /* eta_par / eta_perp */
 } whirl_params;
 
-/* Fill in the defaults of the seed's experiment (MODEL.md table). */
+/* Fill in the defaults of the seed's experiment (docs/conventions.md table). */
 void whirl_params_default(whirl_params *p);
 
 /* Compute kappa, C, eta_perp, eta_par, zeta_r (unless set), then Sp, l_omega,
@@ -44,7 +44,7 @@ void whirl_params_default(whirl_params *p);
  * not finite and positive, e.g. L/a too small for the slender-body drag. */
 int whirl_params_derive(whirl_params *p);
 
-/* eta_par/eta_perp of slender-body drag for slenderness L/a (MODEL.md):
+/* eta_par/eta_perp of slender-body drag for slenderness L/a (docs/conventions.md):
  * (ln(L/a) + 1/2) / (2 (ln(L/a) - 1/2)); NaN if L/a <= e^(1/2). */
 double whirl_drag_ratio_slender(double l_over_a);
 

@@ -1,4 +1,4 @@
-/* params.c: derived physical quantities of a setup (MODEL.md, Parameters). */
+/* params.c: derived physical quantities of a setup (docs/conventions.md, Parameters). */
 #include "whirl/params.h"
 
 #include <math.h>
