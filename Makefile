@@ -27,7 +27,7 @@ CPPFLAGS += -Iinclude -Isrc -D_DEFAULT_SOURCE $(PKG_CFLAGS)
 # Smith's complex division inline instead of the Annex G library call
 # (our complex values are finite and well scaled; see docs/design.md).
 CFLAGS   += -std=c11 $(OPT) -g -fcx-fortran-rules $(WARN) $(EXTRA_CFLAGS)
-LDLIBS   += $(PKG_LIBS) $(SUN_LIBS) -llapack -lblas -lm
+LDLIBS   += $(PKG_LIBS) $(SUN_LIBS) -larpack -llapack -lblas -lm
 LDFLAGS  += $(EXTRA_LDFLAGS)
 
 BUILD   := build$(BUILD_SUFFIX)
@@ -43,7 +43,7 @@ CLI_OBJ  := $(CLI_SRC:%.c=$(BUILD)/%.o)
 TEST_BIN := $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
 BENCH_BIN := $(BENCH_SRC:tests/%.c=$(BUILD)/tests/%)
 
-DEB_PKGS := libsundials-dev liblapacke-dev liblapack-dev libgsl-dev libhdf5-dev \
+DEB_PKGS := libsundials-dev liblapacke-dev liblapack-dev libarpack2-dev libgsl-dev libhdf5-dev \
             libinih-dev pkg-config python3-matplotlib python3-h5py python3-numpy
 
 .PHONY: all test bench figures deps sanitize clean validate run memcheck fuzz

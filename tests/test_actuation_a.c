@@ -6,7 +6,7 @@
  *     exactly (the drag along the rod does not enter: the rod's own axis
  *     carries no moment); the elastic correction is O(Sp^2);
  *   - a dense generalised eigensolver (LAPACK dggev) for the Arnoldi
- *     iteration of whirl_rate_stability;
+ *     iteration of whirl_stability_rate;
  *   - direct time integration (IDA) for the growth rate of the precession
  *     and for the stability of the large-tilt states;
  *   - the linear (Machin) model, in which the pinned rod's rigid tilt is a
@@ -19,7 +19,7 @@
 
 #include "check.h"
 #include "whirl/band.h"
-#include "whirl/continuation.h"
+#include "whirl/stability.h"
 #include "whirl/dynamics.h"
 #include "whirl/error.h"
 #include "whirl/params.h"
@@ -118,7 +118,7 @@ TEST(arnoldi_matches_dense_eigensolver)
       return;
     }
     double lead, im, dim = 0;
-    const int s = whirl_rate_stability(whirl_steady_rod(sd), cases[k][0], whirl_steady_state(sd),
+    const int s = whirl_stability_rate(whirl_steady_rod(sd), cases[k][0], whirl_steady_state(sd),
                                        &lead, &im);
     const double dl = dense_lead(whirl_steady_rod(sd), cases[k][0], whirl_steady_state(sd), &dim);
     CHECK(s == (dl < 0), "stable %d with dense lead %g", s, dl);
@@ -175,7 +175,7 @@ TEST(growth_rate_against_time_integration)
   whirl_rod *rod = whirl_steady_rod(sd);
   const double *ys = whirl_steady_state(sd);
   double lead, im;
-  CHECK(whirl_rate_stability(rod, 10, ys, &lead, &im) == 0, "the small-tilt state is unstable");
+  CHECK(whirl_stability_rate(rod, 10, ys, &lead, &im) == 0, "the small-tilt state is unstable");
   const int m = whirl_rod_size(rod);
   double *y = malloc((size_t)m * sizeof *y);
   const double e = 1e-6;
@@ -216,7 +216,7 @@ TEST(neutral_mode_of_the_linear_model)
     if (sd == NULL) {
       return;
     }
-    CHECK(whirl_rate_stability(whirl_steady_rod(sd), 10, whirl_steady_state(sd), &g[k], &f[k]) >= 0,
+    CHECK(whirl_stability_rate(whirl_steady_rod(sd), 10, whirl_steady_state(sd), &g[k], &f[k]) >= 0,
           "stability %d", k);
     whirl_steady_free(sd);
   }
@@ -227,7 +227,7 @@ TEST(neutral_mode_of_the_linear_model)
   whirl_steady *sd = pinned(40, 0.01, 1e-4);
   if (sd != NULL) {
     double l0, f0;
-    const int s0 = whirl_rate_stability(whirl_steady_rod(sd), 0.01, whirl_steady_state(sd), &l0, &f0);
+    const int s0 = whirl_stability_rate(whirl_steady_rod(sd), 0.01, whirl_steady_state(sd), &l0, &f0);
     CHECK(s0 == 2, "Sp 0.01: stable %d with growth %g", s0, l0);
     whirl_steady_free(sd);
   }
@@ -247,7 +247,7 @@ TEST(large_tilt_state_is_stable_and_reached_from_rest)
   }
   whirl_rod *rod = whirl_steady_rod(sd);
   double lead, im;
-  CHECK(whirl_rate_stability(rod, 10, whirl_steady_state(sd), &lead, &im) == 1, "lead %g", lead);
+  CHECK(whirl_stability_rate(rod, 10, whirl_steady_state(sd), &lead, &im) == 1, "lead %g", lead);
   whirl_rod_params p = params(n);
   whirl_rod *r2 = whirl_rod_alloc(&p);
   const int m = whirl_rod_size(r2);

@@ -12,6 +12,7 @@
 #include "check.h"
 #include "whirl/bordered.h"
 #include "whirl/continuation.h"
+#include "whirl/stability.h"
 #include "whirl/dynamics.h"
 #include "whirl/error.h"
 #include "whirl/linear.h"
@@ -244,7 +245,7 @@ TEST(slowest_mode_is_the_first_bending_mode)
   whirl_steady *st = whirl_steady_alloc(&p);
   CHECK(whirl_steady_goto(st, 0.1) == 0, "steady");
   double lead;
-  CHECK(whirl_torque_stability(whirl_steady_rod(st), 0.1, whirl_steady_state(st), &lead) == 1,
+  CHECK(whirl_stability_torque(whirl_steady_rod(st), 0.1, whirl_steady_state(st), &lead) == 1,
         "stable");
   CHECK_CLOSE(lead, -pow(1.8751040687, 4), 1e-3, 0); /* O(1/N^2) and O(Sp^2) */
   whirl_steady_free(st);
@@ -364,7 +365,7 @@ TEST(stability_flag_against_time_integration)
     whirl_steady *st = whirl_steady_alloc(&p);
     whirl_steady_goto(st, sps[i]);
     double lead;
-    const int stable = whirl_torque_stability(whirl_steady_rod(st), sps[i], whirl_steady_state(st), &lead);
+    const int stable = whirl_stability_torque(whirl_steady_rod(st), sps[i], whirl_steady_state(st), &lead);
     whirl_steady_free(st);
     const double up = rate_after(sps[i], 1e-4), down = rate_after(sps[i], -1e-4);
     printf("  measured: Sp %g: stable %d (lead %.4g); rate after 3 tau: %.5g (+1e-4), %.5g (-1e-4)\n",

@@ -10,16 +10,8 @@
  * of Tz is a zero of dTz/ds = grad Tz . t, bracketed between two accepted
  * points and refined by the Illinois method on the arclength.
  *
- * Stability under torque control: the rate Omega is an unknown fixed by
- * Tz(y, ydot, Omega) = T (the applied torque).  Linearised about the state,
- *     [R_y R_Omega; g_y g_Omega] z = -lambda [R_ydot 0; g_ydot 0] z,
- * a generalised eigenproblem; its eigenvalues nearest zero (the slow ones,
- * where the folds are) are found by Arnoldi iteration on the shift-invert
- * operator -A^{-1} B (24 vectors, LAPACK dgeev on the Hessenberg matrix):
- * the state is stable if all converged ones within a factor 1e3 of the
- * slowest have Re lambda < 0.  The same without the border gives the
- * stability under the prescribed rate (or the prescribed couple of the pin,
- * actuation A): R_y z = -lambda R_ydot z, with 40 vectors. */
+ * Every point carries its stability under torque control (actuation B),
+ * from whirl/stability.h. */
 #ifndef WHIRL_CONTINUATION_H
 #define WHIRL_CONTINUATION_H
 
@@ -28,7 +20,8 @@
 
 typedef struct {
   whirl_observables obs;
-  int stable;   /* 1: stable under torque control */
+  int stable;   /* under torque control: 1 stable, 0 unstable (and at a fold), 2 not
+                   resolved (whirl_stability_torque) */
   int fold;     /* 1: a fold point (local extremum of Tz) */
   double lead;  /* the eigenvalue of largest real part found (units 1/tau) */
 } whirl_branch_point;
@@ -47,18 +40,5 @@ typedef struct {
 /* Trace from Sp = sp0 to sp1 (sp0 < sp1). */
 int whirl_continue(const whirl_rod_params *p, double sp0, double sp1, whirl_branch_fn fn,
                    void *ctx, whirl_continuation_stats *stats);
-
-/* The stability of the steady state y at rate omega under torque control:
- * 1 stable, 0 unstable, < 0 on failure; *lead gets the largest Re lambda. */
-int whirl_torque_stability(whirl_rod *rod, double omega, const double *y, double *lead);
-
-/* The stability of the steady state y at rate omega under the prescribed
- * rate, or under the prescribed couple if the rod has a pin (actuation A):
- * 1 stable, 0 unstable, 2 neither resolved (|Re lambda| below 20 eps N^4 per
- * tau, the level to which rounding in the Jacobian moves a near-neutral
- * eigenvalue: the pin's precession at Sp << 1), < 0 on failure; *lead gets
- * the largest Re lambda (1/tau) and *lead_im (may be NULL) its |Im lambda|. */
-int whirl_rate_stability(whirl_rod *rod, double omega, const double *y, double *lead,
-                         double *lead_im);
 
 #endif

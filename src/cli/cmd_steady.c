@@ -14,7 +14,7 @@
 
 #include "cli/commands.h"
 #include "cli/problem.h"
-#include "whirl/continuation.h"
+#include "whirl/stability.h"
 #include "whirl/error.h"
 #include "whirl/linear.h"
 #include "whirl/steady.h"
@@ -31,7 +31,7 @@ static void print_stats(const whirl_steady *sd)
  * either T_xy = the linear model's amplitude for the tilt psi at each Sp,
  * or the amplitudes of *txy at one Sp.  Each state comes from the rod at
  * rest along z by the homotopy of whirl_steady_pinned; then its stability
- * under the prescribed couple (whirl_rate_stability). */
+ * under the prescribed couple (whirl_stability_rate). */
 static int steady_a(const whirl_rod_params *rp, const cli_problem *pb, const cli_range *txy)
 {
   whirl_steady *sd = whirl_steady_alloc(rp);
@@ -62,7 +62,7 @@ static int steady_a(const whirl_rod_params *rp, const cli_problem *pb, const cli
     whirl_observables o;
     whirl_steady_observables(sd, &o);
     double extra[5] = {whirl_rod_base_tilt(rod, whirl_steady_state(sd)) * 180 / M_PI, amp, 0, 0, 0};
-    const int stable = whirl_rate_stability(rod, sp, whirl_steady_state(sd), &extra[2], &extra[3]);
+    const int stable = whirl_stability_rate(rod, sp, whirl_steady_state(sd), &extra[2], &extra[3]);
     if (stable < 0) {
       fflush(stdout);
       fprintf(stderr, "whirl steady: the stability at Sp = %g could not be computed\n", sp);

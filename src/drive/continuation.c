@@ -1,17 +1,16 @@
 /* continuation.c: pseudo-arclength continuation of the rod's steady states
- * in (y, ln Sp), folds of Tz(Sp), and stability under torque control
- * (whirl/continuation.h has the equations). */
+ * in (y, ln Sp) and folds of Tz(Sp), each point with its stability under
+ * torque control from whirl/stability.h (whirl/continuation.h has the
+ * equations). */
 #include "whirl/continuation.h"
 
-#include <assert.h>
-#include <float.h>
-#include <lapacke.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "whirl/bordered.h"
 #include "whirl/error.h"
+#include "whirl/stability.h"
 #include "whirl/steady.h"
 
 typedef struct {
@@ -144,8 +143,8 @@ static int emit(cont *c, const double *y, double mu, int fold, whirl_branch_fn f
   const double om = exp(mu);
   whirl_rod_observables(c->rod, om, y, c->yp0, &pt.obs);
   pt.fold = fold;
-  const int s = whirl_torque_stability(c->rod, om, y, &pt.lead);
-  pt.stable = fold ? 0 : s == 1;
+  const int s = whirl_stability_torque(c->rod, om, y, &pt.lead);
+  pt.stable = fold ? 0 : s < 0 ? 2 : s;
   return fn ? fn(ctx, &pt) : 0;
 }
 
@@ -310,242 +309,4 @@ int whirl_continue(const whirl_rod_params *p, double sp0, double sp1, whirl_bran
   cont_free(&c);
   whirl_steady_free(sd);
   return st;
-}
-
-/* ---------------------------------------------------------------------- */
-/* Stability under torque control.                                         */
-/* ---------------------------------------------------------------------- */
-
-/* Krylov vectors: 24 find the slow real eigenvalue of a fold; the pin's
- * precession (actuation A) sits at |lambda| ~ Sp, beyond some 2 Sp^(1/4)
- * bending modes, and needs more at Sp ~ 1e4 */
-enum { ARNOLDI_K = 40, ARNOLDI_K_TORQUE = 24 };
-
-/* w = T v for the shift-invert operator T = -A^{-1} B (v, w of length m). */
-typedef void (*shift_invert_fn)(void *ctx, const double *v, double *w);
-
-/* The slow end of the spectrum of -A^{-1} B by Arnoldi iteration
- * (ARNOLDI_K vectors from a fixed start, modified Gram-Schmidt twice, LAPACK
- * dgeev on the Hessenberg matrix).  Eigenvalues lambda = 1/nu of the Ritz
- * values nu.  A Ritz value counts when its residual |h_{k+1,k} s_k| is below
- * 1e-8 |nu| and |nu| is within 1e3 of the largest: the slow end, where a
- * fold's or a precession's eigenvalue crosses zero; the fast end is where
- * the infinite eigenvalues of the constraints, perturbed by rounding, show.
- * kmax (<= ARNOLDI_K) vectors.
- * *lead gets the largest Re lambda counted (-HUGE_VAL if none), *lead_im its
- * imaginary part.  Returns 0, or -1 when out of memory or dgeev fails. */
-static int slow_spectrum(int m, int kmax, shift_invert_fn op, void *ctx, double *lead,
-                         double *lead_im)
-{
-  const int k = kmax < m ? kmax : m;
-  double *v = calloc((size_t)(k + 1) * (size_t)m, sizeof *v);
-  double *h = calloc((size_t)(k + 1) * (size_t)k, sizeof *h);
-  double wr[ARNOLDI_K], wi[ARNOLDI_K];
-  static_assert(ARNOLDI_K <= 64 && ARNOLDI_K_TORQUE <= ARNOLDI_K,
-                "the Hessenberg matrices live on the stack");
-  double hh[ARNOLDI_K * ARNOLDI_K], vr[ARNOLDI_K * ARNOLDI_K];
-  int result = -1;
-  if (v == NULL || h == NULL) {
-    goto done;
-  }
-  double nrm = 0;
-  for (int i = 0; i < m; i++) {
-    v[i] = sin(1.37 * i + 0.41) + 0.5;
-    nrm += v[i] * v[i];
-  }
-  for (int i = 0; i < m; i++) {
-    v[i] /= sqrt(nrm);
-  }
-  int kk = k;
-  for (int j = 0; j < k; j++) {
-    double *w = v + (size_t)(j + 1) * (size_t)m;
-    op(ctx, v + (size_t)j * (size_t)m, w);
-    for (int pass = 0; pass < 2; pass++) {
-      for (int i = 0; i <= j; i++) {
-        const double *vi = v + (size_t)i * (size_t)m;
-        double dot = 0;
-        for (int q = 0; q < m; q++) {
-          dot += vi[q] * w[q];
-        }
-        h[i * k + j] += dot;
-        for (int q = 0; q < m; q++) {
-          w[q] -= dot * vi[q];
-        }
-      }
-    }
-    double wn = 0;
-    for (int q = 0; q < m; q++) {
-      wn += w[q] * w[q];
-    }
-    wn = sqrt(wn);
-    h[(j + 1) * k + j] = wn;
-    if (wn < 1e-14) {
-      kk = j + 1;
-      break;
-    }
-    for (int q = 0; q < m; q++) {
-      w[q] /= wn;
-    }
-  }
-  for (int i = 0; i < kk; i++) {
-    for (int j = 0; j < kk; j++) {
-      hh[i * kk + j] = h[i * k + j];
-    }
-  }
-  if (LAPACKE_dgeev(LAPACK_ROW_MAJOR, 'N', 'V', kk, hh, kk, wr, wi, NULL, kk, vr, kk) != 0) {
-    goto done;
-  }
-  const double beta = h[kk * k + kk - 1];
-  double best = -HUGE_VAL, best_im = 0, numax = 0;
-  for (int i = 0; i < kk; i++) {
-    numax = fmax(numax, hypot(wr[i], wi[i]));
-  }
-  for (int i = 0; i < kk; i++) {
-    /* eigenvector i: column i (real), or columns i, i+1 (complex pair) */
-    double nv = 0, last;
-    if (wi[i] == 0) {
-      for (int q = 0; q < kk; q++) {
-        nv += vr[q * kk + i] * vr[q * kk + i];
-      }
-      last = fabs(vr[(kk - 1) * kk + i]);
-    } else {
-      const int c0 = wi[i] > 0 ? i : i - 1;
-      for (int q = 0; q < kk; q++) {
-        nv += vr[q * kk + c0] * vr[q * kk + c0] + vr[q * kk + c0 + 1] * vr[q * kk + c0 + 1];
-      }
-      last = hypot(vr[(kk - 1) * kk + c0], vr[(kk - 1) * kk + c0 + 1]);
-    }
-    const double mod = hypot(wr[i], wi[i]), resid = fabs(beta) * last / sqrt(nv);
-    if (mod > 1e-3 * numax && (kk < k || resid <= 1e-8 * mod)) {
-      const double re = wr[i] / (mod * mod); /* Re(1/nu) */
-      if (re > best) {
-        best = re;
-        best_im = fabs(wi[i]) / (mod * mod);
-      }
-    }
-  }
-  *lead = best;
-  *lead_im = best_im;
-  result = 0;
-done:
-  free(v);
-  free(h);
-  return result;
-}
-
-/* B = R_ydot = J(cj = 1) - J(cj = 0) in place of jac1, given jac0 = J(0). */
-static void rate_part(whirl_band *jac1, whirl_band *jac0, int n, int bw)
-{
-  for (int j = 0; j < n; j++) {
-    const int i0 = j - bw > 0 ? j - bw : 0, i1 = j + bw < n - 1 ? j + bw : n - 1;
-    for (int i = i0; i <= i1; i++) {
-      *whirl_band_at(jac1, i, j) -= *whirl_band_at(jac0, i, j);
-    }
-  }
-}
-
-typedef struct {
-  int n;
-  whirl_bordered *a; /* torque control: [R_y R_Omega; g_y g_Omega] */
-  whirl_band *lu;    /* prescribed rate: R_y, factored */
-  whirl_band *b;     /* R_ydot */
-  const double *gyp; /* torque control: g_ydot */
-} si_ctx;
-
-static void torque_op(void *ctx, const double *v, double *w)
-{
-  const si_ctx *c = ctx;
-  whirl_band_mult(c->b, v, w);
-  double gv = 0;
-  for (int i = 0; i < c->n; i++) {
-    gv += c->gyp[i] * v[i];
-    w[i] = -w[i];
-  }
-  w[c->n] = -gv;
-  whirl_bordered_solve(c->a, w);
-}
-
-static void rate_op(void *ctx, const double *v, double *w)
-{
-  const si_ctx *c = ctx;
-  whirl_band_mult(c->b, v, w);
-  for (int i = 0; i < c->n; i++) {
-    w[i] = -w[i];
-  }
-  whirl_band_solve(c->lu, w);
-}
-
-int whirl_torque_stability(whirl_rod *rod, double omega, const double *y, double *lead)
-{
-  const int n = whirl_rod_size(rod), bw = whirl_rod_bandwidth(rod);
-  whirl_bordered *a = whirl_bordered_alloc(n, bw, bw);
-  whirl_band *b = whirl_band_alloc(n, bw, bw);
-  double *yp = calloc((size_t)n, sizeof *yp), *r0 = malloc((size_t)n * sizeof *r0);
-  double *r1 = malloc((size_t)n * sizeof *r1), *gyp = malloc((size_t)n * sizeof *gyp);
-  int result = -1;
-  double im;
-  if (!a || !b || !yp || !r0 || !r1 || !gyp) {
-    goto done;
-  }
-  /* A = [R_y R_Omega; g_y g_Omega], B = [R_ydot 0; g_ydot 0] */
-  whirl_rod_jacobian(rod, omega, 1, y, yp, b);
-  whirl_rod_jacobian(rod, omega, 0, y, yp, a->a);
-  rate_part(b, a->a, n, bw);
-  whirl_rod_residual(rod, omega + 1, y, yp, r1);
-  whirl_rod_residual(rod, omega, y, yp, r0);
-  for (int i = 0; i < n; i++) {
-    a->c[i] = r1[i] - r0[i];
-  }
-  whirl_rod_axial_torque(rod, omega, y, yp, a->d, gyp, &a->e);
-  if (whirl_bordered_factor(a) != WHIRL_OK) {
-    goto done;
-  }
-  si_ctx c = {n, a, NULL, b, gyp};
-  if (slow_spectrum(n + 1, ARNOLDI_K_TORQUE, torque_op, &c, lead, &im) == 0) {
-    result = *lead < 0;
-  }
-done:
-  whirl_bordered_free(a);
-  whirl_band_free(b);
-  free(yp);
-  free(r0);
-  free(r1);
-  free(gyp);
-  return result;
-}
-
-int whirl_rate_stability(whirl_rod *rod, double omega, const double *y, double *lead,
-                         double *lead_im)
-{
-  const int n = whirl_rod_size(rod), bw = whirl_rod_bandwidth(rod);
-  whirl_band *a = whirl_band_alloc(n, bw, bw), *b = whirl_band_alloc(n, bw, bw);
-  double *yp = calloc((size_t)n, sizeof *yp);
-  int result = -1;
-  double im = 0;
-  if (!a || !b || !yp) {
-    goto done;
-  }
-  whirl_rod_jacobian(rod, omega, 1, y, yp, b);
-  whirl_rod_jacobian(rod, omega, 0, y, yp, a);
-  rate_part(b, a, n, bw);
-  if (whirl_band_factor(a) != WHIRL_OK) {
-    goto done;
-  }
-  si_ctx c = {n, NULL, a, b, NULL};
-  if (slow_spectrum(n, ARNOLDI_K, rate_op, &c, lead, &im) == 0) {
-    /* the rounding in R_y (entries ~N^4) moves a near-neutral eigenvalue by
-     * ~4 eps N^4 per tau (measured: the pin's precession at Sp 0.01, by this
-     * and by dense QZ, N = 50 and 100); below 20 eps N^4 the sign is not known */
-    const double segs = (double)n / whirl_rod_block(rod);
-    const double res = 20 * DBL_EPSILON * segs * segs * segs * segs;
-    result = fabs(*lead) <= res ? 2 : *lead < 0;
-    if (lead_im) {
-      *lead_im = im;
-    }
-  }
-done:
-  whirl_band_free(a);
-  whirl_band_free(b);
-  free(yp);
-  return result;
 }
