@@ -1,6 +1,6 @@
 # whirl: elastic filaments in viscous flow.  Plain GNU make; see README.md.
 #   make            library lib/libwhirl.a and program bin/whirl
-#   make run        the main job: scenes/default.ini -> out/default.h5, out/default.png
+#   make run        the main job: scenes/default.ini (rod) -> out/default.h5, out/default.png
 #   make test       build and run the whole test suite (ends with "N passed, N failed")
 #   make bench      benchmarks (figures printed, nothing asserted)
 #   make figures    PNG figures into docs/figures/ from whirl's own output
@@ -44,7 +44,7 @@ TEST_BIN := $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
 BENCH_BIN := $(BENCH_SRC:tests/%.c=$(BUILD)/tests/%)
 
 DEB_PKGS := libsundials-dev liblapacke-dev liblapack-dev libgsl-dev libhdf5-dev \
-            libinih-dev pkg-config python3-matplotlib python3-h5py python3-numpy
+            libinih-dev pkg-config python3-matplotlib python3-h5py python3-numpy python3-pil
 
 .PHONY: all test bench figures deps sanitize clean validate run memcheck fuzz
 all: $(LIB) $(BIN)
@@ -79,11 +79,13 @@ test: all $(TEST_BIN)
 bench: all $(BENCH_BIN)
 	@for b in $(BENCH_BIN); do $$b || exit 1; done
 
-# The main job: the default scene (the seed's experiment), its HDF5 file and a PNG.
+# The main job: the default scene (the seed's experiment as the rod, from rest
+# to steady), the same experiment in the linear model, and a PNG of both.
 run: all
 	@mkdir -p out
 	$(BIN) run scenes/default.ini -o out/default.h5
-	$(PYTHON) scripts/plot_run.py out/default.h5 out/default.png
+	$(BIN) run scenes/default-linear.ini -o out/default-linear.h5
+	$(PYTHON) scripts/plot_run.py out/default.h5 out/default.png --linear out/default-linear.h5
 
 figures: all
 	$(PYTHON) scripts/figures.py --whirl $(BIN) --out docs/figures

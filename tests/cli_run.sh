@@ -3,7 +3,7 @@
 # message FILE:LINE: key: why, and no output file on failure.
 . tests/lib_cli.sh
 
-expect "default scene" 0 $BIN run scenes/default.ini -o "$TMPD/d.h5"
+expect "default linear scene" 0 $BIN run scenes/default-linear.ini -o "$TMPD/d.h5"
 [ -s "$TMPD/d.h5" ] && ok "output written" || bad "output written" "missing"
 grep_out "TSV header" '^Sp	Fz	Tz	Txy	delta	dtheta$'
 grep_err "log on stderr" '^output='
@@ -18,13 +18,13 @@ for f in scenes/*.ini; do
   expect "scene $f runs" 0 $BIN run "$f" --no-output
 done
 
-expect "--set override" 0 $BIN run scenes/default.ini --set drive.rpm=2 --no-output
+expect "--set override" 0 $BIN run scenes/default-linear.ini --set drive.rpm=2 --no-output
 sp2=$(sed -n 2p "$OUT" | cut -f1)
 awk -v a="$sp" -v b="$sp2" 'BEGIN { d = b / a - 2; exit !(d < 1e-9 && d > -1e-9) }' && ok "rpm doubles Sp" || bad "rpm doubles Sp" "$sp $sp2"
 
 # bad scenes: exit 2, FILE:LINE: key: why, nothing written
-bad_scene() { # name, sed expression applied to default.ini, regex for stderr
-  sed "$2" scenes/default.ini >"$TMPD/bad.ini"
+bad_scene() { # name, sed expression applied to default-linear.ini, regex for stderr
+  sed "$2" scenes/default-linear.ini >"$TMPD/bad.ini"
   expect "$1: exit 2" 2 $BIN run "$TMPD/bad.ini" -o "$TMPD/bad.h5"
   grep_err "$1: message" "$3"
   [ "$(wc -l <"$ERR")" -eq 1 ] && ok "$1: one line" || bad "$1: one line" "$(cat "$ERR")"
@@ -45,7 +45,7 @@ expect "torque mode needs the rod" 2 $BIN run scenes/rampB-0mm.ini --set numeric
 grep_err "names drive.mode" 'drive.mode: .axial_torque. needs numerics.model = rod'
 expect "two torques" 2 $BIN run scenes/rampB-0mm.ini --set drive.torque=1e-8 --no-output
 grep_err "names the torque" 'give only one of drive.torque, drive.tz'
-expect "torque without its mode" 2 $BIN run scenes/default.ini --set drive.tz=0.1 --no-output
+expect "torque without its mode" 2 $BIN run scenes/default-linear.ini --set drive.tz=0.1 --no-output
 grep_err "torque needs the mode" 'drive.tz: needs drive.mode = axial_torque'
 expect "transverse torques need a rate" 2 $BIN run scenes/rampB-0mm.ini --set drive.mode=transverse_torque --no-output
 grep_err "names the rate" "drive.rpm: required key missing"
@@ -81,14 +81,14 @@ assert s["torque"].shape == s["time"].shape == s["clamp_rate"].shape
 assert abs(s["torque"][0] - 0.47 * 0.17) < 1e-12 and s["clamp_rate"][-1] > 0
 PY
 
-expect "bad --set" 2 $BIN run scenes/default.ini --set rod.length=-1 -o "$TMPD/bad.h5"
+expect "bad --set" 2 $BIN run scenes/default-linear.ini --set rod.length=-1 -o "$TMPD/bad.h5"
 grep_err "bad --set names it" '^--set:1: rod.length: '
-expect "malformed --set" 2 $BIN run scenes/default.ini --set rodlength -o "$TMPD/bad.h5"
+expect "malformed --set" 2 $BIN run scenes/default-linear.ini --set rodlength -o "$TMPD/bad.h5"
 [ ! -e "$TMPD/bad.h5" ] && ok "no output after bad --set" || bad "no output after bad --set" "exists"
 expect "missing scene" 2 $BIN run "$TMPD/none.ini"
 grep_err "names the file" 'none.ini'
 expect "no scene" 2 $BIN run
 expect "run help" 0 $BIN run --help
 grep_out "help lists --set" '--set SECTION.KEY=VALUE'
-expect "unwritable output" 1 $BIN run scenes/default.ini -o "$TMPD/nodir/x.h5"
+expect "unwritable output" 1 $BIN run scenes/default-linear.ini -o "$TMPD/nodir/x.h5"
 finish
