@@ -35,12 +35,6 @@ import sys
 
 import numpy as np
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-from matplotlib.ticker import MaxNLocator  # noqa: E402
-
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from plot_run import (OBSERVABLES, InputError, array, as_text, attr, check_positions,  # noqa: E402
                       fattr, group, open_h5, scalar)
@@ -111,6 +105,12 @@ def animate(inp, out, fps=15.0, frames=None, every=1, exaggerate=1.0, dpi=80):
         raise InputError("%s: .mp4 needs ffmpeg, which is not installed (write a .gif)" % out)
     r, t, unit, tau, obs, title, periodic = read(inp)
     idx = pick(r.shape[0], every, frames)
+    # matplotlib only now that the input is good (its start-up takes a second)
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib.ticker import MaxNLocator
 
     zlo = min(0.0, float(np.min(r[..., 2])))
     zhi = max(float(np.max(r[..., 2])), zlo + 1e-6)

@@ -35,13 +35,24 @@ import sys
 
 import numpy as np
 
-import matplotlib
+# matplotlib is imported only once the input has been read (load_matplotlib):
+# bad input is reported without its start-up time.
+plt = cm = Normalize = MaxNLocator = None
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-from matplotlib import cm  # noqa: E402
-from matplotlib.colors import Normalize  # noqa: E402
-from matplotlib.ticker import MaxNLocator  # noqa: E402
+
+def load_matplotlib():
+    global plt, cm, Normalize, MaxNLocator
+    if plt is not None:
+        return
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt_
+    from matplotlib import cm as cm_
+    from matplotlib.colors import Normalize as Normalize_
+    from matplotlib.ticker import MaxNLocator as MaxNLocator_
+
+    plt, cm, Normalize, MaxNLocator = plt_, cm_, Normalize_, MaxNLocator_
 
 # The observables of docs/conventions.md, their labels and normalisations.
 OBSERVABLES = [
@@ -303,6 +314,7 @@ def draw_3d(ax, rod_r, lin_r, trace, k, title):
 
 
 def plot_rod(d, lin, out, exaggerate=None):
+    load_matplotlib()
     r = d["r"]
     n = r.shape[0]
     p = d["params"]
@@ -470,6 +482,7 @@ def plot_linear(lin, out):
     r = lin["r"]
     if r is None:
         raise InputError("%s: no positions to plot (neither /series/r nor /shape/r)" % lin["path"])
+    load_matplotlib()
     p = lin["params"]
     lines = ["model: " + lin["model"]]
     if p.get("sp") is not None:
