@@ -447,10 +447,14 @@ def plot_rod(d, lin, out, exaggerate=None):
     save(fig, out)
 
 
-def draw_snapshots(ax, r, proj_z=None, cmap="viridis", lw=1.2):
+def draw_snapshots(ax, r, proj_z=None, cmap="viridis", lw=1.2, colorbar=True, fig=None):
     """Draw the snapshots r (frames, points, 3) on a 3-D axes, with their (x, y)
-    projections on the plane z = proj_z below the filament (time colours: frame
-    k at k/frames of the period)."""
+    projections on the plane z = proj_z below the filament.  Returns the
+    ScalarMappable of the time colours (time over the period, frame k at
+    k/frames); with colorbar and fig, also draws its colour bar.  (Used by
+    scripts/figures.py too: keep this signature.)"""
+    load_matplotlib()
+    r = np.asarray(r, dtype=float)
     frames = r.shape[0]
     zmin, zmax = float(np.min(r[..., 2])), float(np.max(r[..., 2]))
     height = max(zmax - zmin, 1e-12)
@@ -476,6 +480,12 @@ def draw_snapshots(ax, r, proj_z=None, cmap="viridis", lw=1.2):
     ax.set_xlabel(r"$x/L$")
     ax.set_ylabel(r"$y/L$")
     ax.set_zlabel(r"$z/L$")
+    sm = cm.ScalarMappable(norm=norm, cmap=cmapf)
+    sm.set_array([])
+    if colorbar and fig is not None:
+        cb = fig.colorbar(sm, ax=ax, shrink=0.55, pad=0.12)
+        cb.set_label(r"$t/T$ (one period)")
+    return sm
 
 
 def plot_linear(lin, out):
@@ -498,7 +508,7 @@ def plot_linear(lin, out):
             lines.append("%s = %.4g" % (label, lin["final"][name]))
     fig = plt.figure(figsize=(8.0, 7.0))
     ax = fig.add_axes([0.0, 0.02, 0.66, 0.9], projection="3d")
-    draw_snapshots(ax, r)
+    draw_snapshots(ax, r, colorbar=False)
     ax.view_init(elev=18, azim=-60)
     cax = fig.add_axes([0.70, 0.08, 0.02, 0.35])
     cb = fig.colorbar(cm.ScalarMappable(norm=Normalize(0.0, 1.0), cmap=plt.get_cmap("viridis")),

@@ -100,6 +100,17 @@ assert compare_params(rod, read_linear(sys.argv[3])) == []
 PY
 
 # --every 2 of the 13 stored frames: 7 (0, 2, ..., 12); --frames 4 of those
+# scripts/figures.py draws figure 2 with plot_run.draw_snapshots: its call works
+$PY - "$TMPD/shape.h5" <<'PY' && ok "plot_run.draw_snapshots as figures.py calls it" || bad "draw_snapshots" "call of scripts/figures.py fails"
+import sys, h5py
+sys.path.insert(0, "scripts")
+import plot_run
+plot_run.load_matplotlib()
+fig = plot_run.plt.figure()
+ax = fig.add_subplot(projection="3d")
+sm = plot_run.draw_snapshots(ax, h5py.File(sys.argv[1], "r")["shape/r"][...], lw=1.0, colorbar=False)
+assert sm.get_cmap() is not None and len(ax.lines) == 2 * 10 + 1  # 10 snapshots, projections, the axis
+PY
 expect "animate: rod, --every 2 --frames 4" 0 $PY scripts/animate.py "$TMPD/rod.h5" "$TMPD/rod.gif" \
   --every 2 --frames 4 --fps 5 --dpi 40
 is_gif "animate: rod GIF has 4 frames" "$TMPD/rod.gif" 4
