@@ -8,6 +8,8 @@
 #   make sanitize   test suite under AddressSanitizer + UndefinedBehaviorSanitizer
 #   make memcheck   valgrind on a rod run, a steady sweep, a continuation
 #   make fuzz       libFuzzer on the scene and option parsers (FUZZ_TIME=60 s each)
+#   make install    PREFIX=/usr/local (and DESTDIR): program, headers, libwhirl.so/.a,
+#                   whirl.pc, man page, Python module; make uninstall removes them
 # WERROR=1 turns warnings into errors (CI does this).
 
 CC      ?= cc
@@ -127,6 +129,99 @@ fuzz: all
 	  src/core/error.c $(PKG_LIBS) -lm -o build/fuzz/fuzz_opts
 	cd build/fuzz && ./fuzz_scene -max_total_time=$(FUZZ_TIME) -artifact_prefix=crash-scene- corpus-scene > scene.log 2>&1 || { tail -n 40 scene.log; exit 1; }; tail -n 1 scene.log
 	cd build/fuzz && ./fuzz_opts -max_total_time=$(FUZZ_TIME) -close_fd_mask=1 -artifact_prefix=crash-opts- corpus-opts > opts.log 2>&1 || { grep -v '^whirl linear: ' opts.log | tail -n 40; exit 1; }; tail -n 1 opts.log
+
+# --- The shared library, pkg-config, man page, Python module; install ---
+# Every object is compiled -fPIC: one set for libwhirl.a, libwhirl.so and
+# bin/whirl (measured no slower: docs/design.md, "Library and ABI").
+CFLAGS   += -fPIC
+DEB_PKGS += help2man
+VERSION  := $(shell sed -n 's/^\#define WHIRL_VERSION "\(.*\)"/\1/p' include/whirl/version.h)
+SO_MAJOR := $(firstword $(subst ., ,$(VERSION)))
+SONAME   := libwhirl$(BUILD_SUFFIX).so.$(SO_MAJOR)
+SHLIB    := lib/libwhirl$(BUILD_SUFFIX).so.$(VERSION)
+SHLIB_LINKS := lib/$(SONAME) lib/libwhirl$(BUILD_SUFFIX).so
+PY_SRC   := $(wildcard src/python/whirl/*.py)
+HEADERS  := $(wildcard include/whirl/*.h)
+PREFIX  ?= /usr/local
+BINDIR   = $(PREFIX)/bin
+LIBDIR   = $(PREFIX)/lib
+INCDIR   = $(PREFIX)/include
+PCDIR    = $(LIBDIR)/pkgconfig
+MANDIR   = $(PREFIX)/share/man/man1
+PYDIR    = $(LIBDIR)/python3/dist-packages/whirl
+# Libs.private: whatever LDLIBS names beyond the pkg-config packages
+# (Debian's SUNDIALS and LAPACK have no .pc files).
+PC_LIBS_PRIVATE = $(filter-out $(PKG_LIBS),$(LDLIBS)) -lm
+
+.PHONY: shared install uninstall FORCE
+# A change of compiler or flags (such as -fPIC) rebuilds every object.
+$(LIB_OBJ) $(CLI_OBJ): $(BUILD)/cflags.txt
+$(BUILD)/cflags.txt: FORCE
+	@mkdir -p $(BUILD)
+	@echo '$(CC) $(CPPFLAGS) $(CFLAGS)' | cmp -s - $@ || echo '$(CC) $(CPPFLAGS) $(CFLAGS)' >$@
+all: $(SHLIB_LINKS)
+shared: $(SHLIB_LINKS)
+# the Python tests (tests/cli_python.sh) load the library of this build
+test: export WHIRL_LIB := $(CURDIR)/lib/$(SONAME)
+
+$(SHLIB): $(LIB_OBJ)
+	@mkdir -p lib
+	@$(if $(Q),echo "  LD      $@")
+	$(Q)$(CC) -shared -Wl,-soname,$(SONAME) -Wl,--no-undefined $(CFLAGS) $(LDFLAGS) \
+	  $(LIB_OBJ) $(LDLIBS) -o $@
+
+lib/$(SONAME): $(SHLIB)
+	$(Q)ln -sf $(notdir $<) $@
+
+lib/libwhirl$(BUILD_SUFFIX).so: lib/$(SONAME)
+	$(Q)ln -sf $(notdir $<) $@
+
+define WHIRL_PC
+prefix=$(PREFIX)
+exec_prefix=$${prefix}
+libdir=$${exec_prefix}/lib
+includedir=$${prefix}/include
+
+Name: whirl
+Description: elastic filaments in viscous flow: linear model and Kirchhoff rod
+Version: $(VERSION)
+Requires.private: $(PKGS)
+Cflags: -I$${includedir}
+Libs: -L$${libdir} -lwhirl
+Libs.private: $(PC_LIBS_PRIVATE)
+endef
+export WHIRL_PC
+
+$(BUILD)/whirl.1: $(BIN)
+	@mkdir -p $(dir $@)
+	$(Q)help2man --no-info --name='elastic filaments rotating in viscous flow' \
+	  --output=$@ ./$(BIN)
+
+# DESTDIR (staging) is honoured; PREFIX is what whirl.pc records.
+install: all $(BUILD)/whirl.1
+	install -d $(DESTDIR)$(BINDIR) $(DESTDIR)$(LIBDIR) $(DESTDIR)$(INCDIR)/whirl \
+	  $(DESTDIR)$(PCDIR) $(DESTDIR)$(MANDIR) $(DESTDIR)$(PYDIR)
+	install -m 755 $(BIN) $(DESTDIR)$(BINDIR)/whirl
+	install -m 644 $(HEADERS) $(DESTDIR)$(INCDIR)/whirl/
+	install -m 644 $(LIB) $(DESTDIR)$(LIBDIR)/libwhirl.a
+	install -m 755 $(SHLIB) $(DESTDIR)$(LIBDIR)/
+	ln -sf $(notdir $(SHLIB)) $(DESTDIR)$(LIBDIR)/$(SONAME)
+	ln -sf $(SONAME) $(DESTDIR)$(LIBDIR)/libwhirl.so
+	printf '%s\n' "$$WHIRL_PC" >$(DESTDIR)$(PCDIR)/whirl.pc
+	install -m 644 $(BUILD)/whirl.1 $(DESTDIR)$(MANDIR)/whirl.1
+	install -m 644 $(PY_SRC) $(DESTDIR)$(PYDIR)/
+
+# Removes what install put there (and the bytecode Python leaves beside the
+# module), then whirl's own directories if empty; shared ones stay.
+uninstall:
+	rm -f $(DESTDIR)$(BINDIR)/whirl $(DESTDIR)$(LIBDIR)/libwhirl.a \
+	  $(DESTDIR)$(LIBDIR)/$(notdir $(SHLIB)) $(DESTDIR)$(LIBDIR)/$(SONAME) \
+	  $(DESTDIR)$(LIBDIR)/libwhirl.so $(DESTDIR)$(PCDIR)/whirl.pc $(DESTDIR)$(MANDIR)/whirl.1 \
+	  $(addprefix $(DESTDIR)$(INCDIR)/,$(HEADERS:include/%=%)) \
+	  $(addprefix $(DESTDIR)$(PYDIR)/,$(notdir $(PY_SRC)))
+	rm -rf $(DESTDIR)$(PYDIR)/__pycache__
+	rmdir $(DESTDIR)$(INCDIR)/whirl 2>/dev/null || true
+	rmdir $(DESTDIR)$(PYDIR) 2>/dev/null || true
 
 deps:
 	@missing=""; for p in $(DEB_PKGS); do \

@@ -1,0 +1,439 @@
+/* api.c: flat entry points for bindings (whirl/api.h).  Each does what the
+ * command of the same name does, with the same library calls in the same
+ * order (so the numbers are the commands' to the last bit), into arrays. */
+#include "whirl/api.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "whirl/continuation.h"
+#include "whirl/error.h"
+#include "whirl/linear.h"
+#include "whirl/lock.h"
+#include "whirl/params.h"
+#include "whirl/rod.h"
+#include "whirl/run.h"
+#include "whirl/scene.h"
+#include "whirl/steady.h"
+#include "whirl/version.h"
+
+/* The limits of `whirl run` (cmd_run.c): memory and disk without force, and
+ * the rod's N (condition ~N^4: beyond 1e4 segments that is 1e16). */
+#define API_LIMIT_MEMORY (8.0 * 1024 * 1024 * 1024)
+#define API_LIMIT_DISK (16.0 * 1024 * 1024 * 1024)
+#define API_MAX_RUN_SEGMENTS 10000
+/* Rows a sweep may ask for at once (the commands' COUNT limit). */
+#define API_MAX_ROWS 10000000
+
+const char *whirl_api_version(void) { return WHIRL_VERSION; }
+
+whirl_api_problem whirl_api_problem_default(void)
+{
+  return (whirl_api_problem){15, 100, 0, 0, 100, 1};
+}
+
+int whirl_api_check(const whirl_api_problem *pb)
+{
+  if (pb == NULL) {
+    WHIRL_FAIL(WHIRL_EINVAL, "problem: NULL");
+  }
+  if (!(pb->psi_deg >= 0 && pb->psi_deg < 90)) {
+    WHIRL_FAIL(WHIRL_EINVAL, "psi: %g deg is outside [0, 90)", pb->psi_deg);
+  }
+  if (!(pb->eccentricity >= 0 && isfinite(pb->eccentricity))) {
+    WHIRL_FAIL(WHIRL_EINVAL, "eccentricity: %g must be finite and >= 0", pb->eccentricity);
+  }
+  if (pb->drag_ratio != 0) {
+    if (!(pb->drag_ratio > 0 && isfinite(pb->drag_ratio))) {
+      WHIRL_FAIL(WHIRL_EINVAL, "drag_ratio: %g must be finite and > 0", pb->drag_ratio);
+    }
+  }
+  if (!(whirl_drag_ratio_slender(pb->slenderness) > 0) || !isfinite(pb->slenderness)) {
+    WHIRL_FAIL(WHIRL_EINVAL, "slenderness: %g: slender-body drag needs L/a > e^(1/2) = 1.6487",
+               pb->slenderness);
+  }
+  if (pb->psi_deg == 0 && pb->eccentricity == 0) {
+    WHIRL_FAIL(WHIRL_EINVAL, "psi: psi = 0 and E = 0: the filament does not deform; give one");
+  }
+  return WHIRL_OK;
+}
+
+static double psi_rad(const whirl_api_problem *pb) { return pb->psi_deg * M_PI / 180; }
+
+static double ratio_of(const whirl_api_problem *pb)
+{
+  return pb->drag_ratio > 0 ? pb->drag_ratio : whirl_drag_ratio_slender(pb->slenderness);
+}
+
+static int check_rows(const double *sp, int n, const double *rows)
+{
+  if (n < 1 || n > API_MAX_ROWS) {
+    WHIRL_FAIL(WHIRL_EINVAL, "sp: %d values: need 1 to %d", n, API_MAX_ROWS);
+  }
+  if (sp == NULL || rows == NULL) {
+    WHIRL_FAIL(WHIRL_EINVAL, "sp: NULL array");
+  }
+  for (int i = 0; i < n; i++) {
+    if (!(sp[i] > 0 && isfinite(sp[i]))) {
+      WHIRL_FAIL(WHIRL_EINVAL, "sp: value %d is %g: must be finite and > 0", i, sp[i]);
+    }
+  }
+  return WHIRL_OK;
+}
+
+static void put_row(double *row, const whirl_observables *o)
+{
+  row[0] = o->sp;
+  row[1] = o->fz;
+  row[2] = o->tz;
+  row[3] = o->txy;
+  row[4] = o->delta;
+  row[5] = o->dtheta;
+}
+
+/* The rod of the problem (cli_problem_rod): twist stiffness kappa/(1 + nu),
+ * nu = 1/2, spin drag (a/L)^2 (ln(L/a) + 1/2). */
+static int rod_of(const whirl_api_problem *pb, whirl_rod_params *rp)
+{
+  if (pb->segments < 2 || pb->segments > 100000) {
+    WHIRL_FAIL(WHIRL_EINVAL, "segments: %d: need 2 <= N <= 100000", pb->segments);
+  }
+  if (pb->twist != 0 && pb->twist != 1) {
+    WHIRL_FAIL(WHIRL_EINVAL, "twist: %d: 0 or 1", pb->twist);
+  }
+  const double g = log(pb->slenderness);
+  *rp = (whirl_rod_params){pb->segments, pb->twist, ratio_of(pb), psi_rad(pb), pb->eccentricity,
+                           2.0 / 3.0,    (g + 0.5) / (pb->slenderness * pb->slenderness)};
+  return WHIRL_OK;
+}
+
+int whirl_api_linear(const whirl_api_problem *pb, const double *sp, int n, double *rows)
+{
+  int st;
+  if ((st = whirl_api_check(pb)) != WHIRL_OK || (st = check_rows(sp, n, rows)) != WHIRL_OK) {
+    return st;
+  }
+  for (int i = 0; i < n; i++) {
+    whirl_observables o;
+    if ((st = whirl_linear_point(sp[i], psi_rad(pb), pb->eccentricity, ratio_of(pb), &o)) !=
+        WHIRL_OK) {
+      return st;
+    }
+    put_row(rows + (size_t)i * WHIRL_API_NCOLS, &o);
+  }
+  return WHIRL_OK;
+}
+
+static int check_interval(double sp_min, double sp_max)
+{
+  if (!(sp_min > 0 && sp_max > sp_min && isfinite(sp_max))) {
+    WHIRL_FAIL(WHIRL_EINVAL, "sp: [%g, %g]: need 0 < MIN < MAX, finite", sp_min, sp_max);
+  }
+  return WHIRL_OK;
+}
+
+int whirl_api_linear_folds(const whirl_api_problem *pb, double sp_min, double sp_max,
+                           double *rows, int cap, int *n)
+{
+  int st;
+  if ((st = whirl_api_check(pb)) != WHIRL_OK || (st = check_interval(sp_min, sp_max))) {
+    return st;
+  }
+  if (rows == NULL || n == NULL || cap < 1) {
+    WHIRL_FAIL(WHIRL_EINVAL, "folds: no room for the result");
+  }
+  whirl_observables *f = malloc((size_t)cap * sizeof *f);
+  if (f == NULL) {
+    WHIRL_FAIL(WHIRL_ENOMEM, "folds: no memory for %d rows", cap);
+  }
+  st = whirl_linear_folds(psi_rad(pb), pb->eccentricity, ratio_of(pb), sp_min, sp_max, f, cap, n);
+  if (st == WHIRL_OK) {
+    for (int i = 0; i < *n; i++) {
+      put_row(rows + (size_t)i * WHIRL_API_NCOLS, &f[i]);
+    }
+  }
+  free(f);
+  return st;
+}
+
+int whirl_api_linear_cusp(const whirl_api_problem *pb, double *ecc_c, double *sp_c)
+{
+  int st;
+  if ((st = whirl_api_check(pb)) != WHIRL_OK) {
+    return st;
+  }
+  if (ecc_c == NULL || sp_c == NULL) {
+    WHIRL_FAIL(WHIRL_EINVAL, "cusp: NULL result");
+  }
+  return whirl_linear_cusp(psi_rad(pb), ratio_of(pb), ecc_c, sp_c);
+}
+
+int whirl_api_steady(const whirl_api_problem *pb, const double *sp, int n, double *rows,
+                     int *newton_iterations)
+{
+  whirl_rod_params rp;
+  int st;
+  if ((st = whirl_api_check(pb)) != WHIRL_OK || (st = rod_of(pb, &rp)) != WHIRL_OK ||
+      (st = check_rows(sp, n, rows)) != WHIRL_OK) {
+    return st;
+  }
+  whirl_steady *sd = whirl_steady_alloc(&rp);
+  if (sd == NULL) {
+    WHIRL_FAIL(WHIRL_ENOMEM, "steady: cannot allocate the rod (N = %d)", rp.segments);
+  }
+  for (int i = 0; i < n && st == WHIRL_OK; i++) {
+    whirl_observables o;
+    if ((st = whirl_steady_goto(sd, sp[i])) == WHIRL_OK) {
+      whirl_steady_observables(sd, &o);
+      put_row(rows + (size_t)i * WHIRL_API_NCOLS, &o);
+    }
+  }
+  if (newton_iterations != NULL) {
+    *newton_iterations = whirl_steady_stats(sd).iterations;
+  }
+  whirl_steady_free(sd);
+  return st;
+}
+
+/* One state of actuation A into row[11] (cmd_steady.c, steady_a). */
+static int pinned_state(whirl_steady *sd, const whirl_api_problem *pb, double sp, const double *txy,
+                        double *row)
+{
+  double amp;
+  int st;
+  if (txy != NULL) {
+    amp = *txy;
+  } else {
+    whirl_observables lo;
+    if ((st = whirl_linear_point(sp, psi_rad(pb), pb->eccentricity, ratio_of(pb), &lo))) {
+      return st;
+    }
+    amp = lo.txy;
+  }
+  const double m[3] = {amp, 0, 0};
+  whirl_rod *rod = whirl_steady_rod(sd);
+  if ((st = whirl_steady_pinned(sd, sp, m)) != WHIRL_OK) {
+    return st;
+  }
+  whirl_observables o;
+  whirl_steady_observables(sd, &o);
+  put_row(row, &o);
+  row[6] = whirl_rod_base_tilt(rod, whirl_steady_state(sd)) * 180 / M_PI;
+  row[7] = amp;
+  row[8] = row[9] = 0;
+  const int stable = whirl_rate_stability(rod, sp, whirl_steady_state(sd), &row[8], &row[9]);
+  if (stable < 0) {
+    WHIRL_FAIL(WHIRL_ENUMERIC, "steady: the stability at Sp = %g could not be computed", sp);
+  }
+  row[10] = stable;
+  return WHIRL_OK;
+}
+
+int whirl_api_steady_pinned(const whirl_api_problem *pb, const double *sp, const double *txy,
+                            int n, double *rows)
+{
+  whirl_rod_params rp;
+  int st;
+  if ((st = whirl_api_check(pb)) != WHIRL_OK || (st = rod_of(pb, &rp)) != WHIRL_OK ||
+      (st = check_rows(sp, n, rows)) != WHIRL_OK) {
+    return st;
+  }
+  if (pb->twist) {
+    WHIRL_FAIL(WHIRL_EINVAL, "actuation: A needs no twist (the pin has no twist yet)");
+  }
+  for (int i = 0; txy != NULL && i < n; i++) {
+    if (!(txy[i] > 0 && isfinite(txy[i]))) {
+      WHIRL_FAIL(WHIRL_EINVAL, "txy: value %d is %g: must be finite and > 0", i, txy[i]);
+    }
+  }
+  rp.psi = 0; /* the pinned rod at rest stands along z */
+  whirl_steady *sd = whirl_steady_alloc(&rp);
+  if (sd == NULL) {
+    WHIRL_FAIL(WHIRL_ENOMEM, "steady: cannot allocate the rod (N = %d)", rp.segments);
+  }
+  for (int i = 0; i < n && st == WHIRL_OK; i++) {
+    st = pinned_state(sd, pb, sp[i], txy ? &txy[i] : NULL,
+                      rows + (size_t)i * WHIRL_API_NCOLS_PINNED);
+  }
+  whirl_steady_free(sd);
+  return st;
+}
+
+void whirl_api_free(void *p) { free(p); }
+
+/* Rows of a branch, grown as the continuation goes. */
+typedef struct {
+  double *rows;
+  int n, cap, folds_only;
+  int failed; /* no memory */
+} branch_rows;
+
+static int push_row(branch_rows *b, const whirl_observables *o, double stable)
+{
+  if (b->n == b->cap) {
+    const int cap = b->cap ? 2 * b->cap : 256;
+    double *r = realloc(b->rows, (size_t)cap * WHIRL_API_NCOLS_BRANCH * sizeof *r);
+    if (r == NULL) {
+      b->failed = 1;
+      return 1;
+    }
+    b->rows = r;
+    b->cap = cap;
+  }
+  double *row = b->rows + (size_t)b->n * WHIRL_API_NCOLS_BRANCH;
+  put_row(row, o);
+  row[6] = stable;
+  b->n++;
+  return 0;
+}
+
+static int branch_point(void *ctx, const whirl_branch_point *pt)
+{
+  branch_rows *b = ctx;
+  if (b->folds_only && !pt->fold) {
+    return 0;
+  }
+  return push_row(b, &pt->obs, pt->stable);
+}
+
+/* The linear model's branch (cmd_continue.c, linear_branch): a log grid of
+ * 40 points a decade with the folds in place; stable under torque control
+ * where dTz/dSp > 0. */
+static int linear_branch(const whirl_api_problem *pb, double sp0, double sp1, branch_rows *b)
+{
+  whirl_observables f[16];
+  int nf = 0, st;
+  if ((st = whirl_linear_folds(psi_rad(pb), pb->eccentricity, ratio_of(pb), sp0, sp1, f, 16,
+                               &nf)) != WHIRL_OK) {
+    return st;
+  }
+  const int ng = 1 + (int)ceil(40 * log10(sp1 / sp0));
+  int k = 0;
+  for (int i = 0; i < ng; i++) {
+    const double sp = sp0 * pow(sp1 / sp0, (double)i / (ng - 1));
+    for (; k < nf && f[k].sp < sp; k++) {
+      if (push_row(b, &f[k], 0)) {
+        return WHIRL_ENOMEM;
+      }
+    }
+    if (b->folds_only) {
+      continue;
+    }
+    whirl_linear lin;
+    whirl_observables o;
+    if ((st = whirl_linear_solve(&lin, sp, psi_rad(pb), pb->eccentricity)) != WHIRL_OK) {
+      return st;
+    }
+    whirl_linear_observables(&lin, ratio_of(pb), &o);
+    if (push_row(b, &o, whirl_linear_dtz_dsp(&lin) > 0)) {
+      return WHIRL_ENOMEM;
+    }
+  }
+  for (; k < nf; k++) {
+    if (push_row(b, &f[k], 0)) {
+      return WHIRL_ENOMEM;
+    }
+  }
+  return WHIRL_OK;
+}
+
+int whirl_api_continuation(const whirl_api_problem *pb, double sp0, double sp1, int linear,
+                           int folds_only, double **rows, int *n)
+{
+  whirl_rod_params rp;
+  int st;
+  if (rows == NULL || n == NULL) {
+    WHIRL_FAIL(WHIRL_EINVAL, "continuation: NULL result");
+  }
+  *rows = NULL;
+  *n = 0;
+  if ((st = whirl_api_check(pb)) != WHIRL_OK || (st = check_interval(sp0, sp1)) != WHIRL_OK ||
+      (st = rod_of(pb, &rp)) != WHIRL_OK) {
+    return st;
+  }
+  branch_rows b = {NULL, 0, 0, folds_only != 0, 0};
+  if (linear) {
+    st = linear_branch(pb, sp0, sp1, &b);
+  } else {
+    whirl_continuation_stats cs;
+    st = whirl_continue(&rp, sp0, sp1, branch_point, &b, &cs);
+  }
+  if (b.failed) {
+    st = whirl_error_set(WHIRL_ENOMEM, "continuation: no memory for %d rows", 2 * b.cap);
+  }
+  if (st != WHIRL_OK) {
+    free(b.rows);
+    return st;
+  }
+  *rows = b.rows;
+  *n = b.n;
+  return WHIRL_OK;
+}
+
+/* Scene, overrides, finish (cmd_run.c, load). */
+static int load_scene(whirl_scene *sc, const char *path, const char *const *sets, int nsets)
+{
+  int st;
+  whirl_scene_init(sc);
+  if ((st = whirl_scene_load(sc, path)) != WHIRL_OK) {
+    return st;
+  }
+  for (int i = 0; i < nsets; i++) {
+    if (sets[i] == NULL) {
+      WHIRL_FAIL(WHIRL_EINVAL, "--set: override %d is NULL", i + 1);
+    }
+    if ((st = whirl_scene_set(sc, sets[i], "--set", i + 1)) != WHIRL_OK) {
+      return st;
+    }
+  }
+  return whirl_scene_finish(sc);
+}
+
+int whirl_api_run(const char *scene, const char *out, const char *const *sets, int nsets,
+                  int force, const char *command, double *row)
+{
+  if (scene == NULL || row == NULL || nsets < 0 || (nsets > 0 && sets == NULL)) {
+    WHIRL_FAIL(WHIRL_EINVAL, "run: needs a scene file and room for the result");
+  }
+  whirl_scene *sc = malloc(sizeof *sc);
+  if (sc == NULL) {
+    WHIRL_FAIL(WHIRL_ENOMEM, "run: no memory for the scene");
+  }
+  int st = load_scene(sc, scene, sets, nsets);
+  if (st == WHIRL_OK && sc->model == WHIRL_MODEL_ROD && sc->segments > API_MAX_RUN_SEGMENTS) {
+    const whirl_scene_key *k = whirl_scene_find(sc, "rod.segments");
+    st = whirl_error_set(WHIRL_EINVAL,
+                         "%s:%d: rod.segments: N = %d is beyond double precision: the bending "
+                         "stiffness has condition ~N^4 = %.2g (at most %d segments)",
+                         k ? k->origin : sc->source, k ? k->line : 0, sc->segments,
+                         pow((double)sc->segments, 4), API_MAX_RUN_SEGMENTS);
+  }
+  if (st == WHIRL_OK && !force) {
+    double mem, disk;
+    whirl_run_estimate(sc, &mem, &disk);
+    if (mem > API_LIMIT_MEMORY || (out != NULL && disk > API_LIMIT_DISK)) {
+      st = whirl_error_set(WHIRL_EINVAL,
+                           "%s: this run needs about %.3g GiB of memory and writes about %.3g "
+                           "GiB; refused (limits 8 and 16 GiB: force to run anyway)",
+                           sc->source, mem / (1024.0 * 1024 * 1024),
+                           disk / (1024.0 * 1024 * 1024));
+    }
+  }
+  if (st == WHIRL_OK && out != NULL) {
+    st = whirl_lock_acquire(out);
+  }
+  if (st == WHIRL_OK) {
+    whirl_run_result res;
+    st = whirl_run(sc, out, command ? command : "", NULL, NULL, &res);
+    if (out != NULL) {
+      whirl_lock_release(out);
+    }
+    if (st == WHIRL_OK) {
+      put_row(row, &res.obs);
+    }
+  }
+  free(sc);
+  return st;
+}
