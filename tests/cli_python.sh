@@ -1,0 +1,33 @@
+#!/bin/sh
+# cli_python.sh: the Python module whirl (src/python/whirl) against the
+# whirl program: the same numbers for the same arguments, whirl's messages
+# as exceptions, run and read (tests/python_module.py does the checks).
+. tests/lib_cli.sh
+PY=/usr/bin/python3
+# the library of this build (make test exports WHIRL_LIB), else lib/
+: "${WHIRL_LIB:=lib/libwhirl${BIN#bin/whirl}.so.0}"
+export WHIRL_LIB
+export PYTHONPATH=src/python PYTHONDONTWRITEBYTECODE=1
+# A sanitized build (make sanitize) needs its runtime loaded first in the
+# uninstrumented interpreter; Python's own allocations are not ours to check.
+asan=$(ldd "$WHIRL_LIB" 2>/dev/null | sed -n 's/.*libasan[^ ]* => \([^ ]*\).*/\1/p')
+if [ -n "$asan" ]; then
+  export LD_PRELOAD="$asan" ASAN_OPTIONS=detect_leaks=0
+fi
+
+if $PY -c 'import whirl' 2>"$ERR"; then ok "import whirl ($WHIRL_LIB)"; else bad "import whirl" "$(head -c 300 "$ERR")"; fi
+$PY tests/python_module.py "$BIN" "$TMPD" >"$OUT" 2>"$ERR"
+rc=$?
+cat "$OUT"
+p=$(grep -c '^ok ' "$OUT"); f=$(grep -c '^FAIL ' "$OUT")
+pass=$((pass + p)); fail=$((fail + f))
+if [ "$rc" -ne 0 ] && [ "$f" -eq 0 ]; then bad "python_module.py" "exit $rc: $(tail -c 600 "$ERR")"; fi
+[ "$p" -ge 30 ] && ok "python checks ran ($p)" || bad "python checks ran" "only $p ok lines"
+
+# the example script reproduces figure 3(a) without error, to a PNG
+if MPLBACKEND=Agg $PY scripts/examples/fig3a.py "$TMPD/fig3a.png" >"$OUT" 2>"$ERR" && [ -s "$TMPD/fig3a.png" ]; then
+  ok "scripts/examples/fig3a.py writes its figure"
+else
+  bad "fig3a.py" "$(tail -c 300 "$ERR")"
+fi
+finish

@@ -1,0 +1,247 @@
+"""tests/python_module.py BIN TMPDIR: the Python module `whirl` against the
+whirl program (run by tests/cli_python.sh).  For the same arguments the
+module must give the numbers the command prints, to every printed digit
+(both call the same library functions in the same order: the binding adds
+nothing numerical, so the comparison is exact on the %.12g text).  Prints
+ok/FAIL lines."""
+import os
+import subprocess
+import sys
+
+import numpy as np
+
+import whirl
+
+BIN, TMP = sys.argv[1], sys.argv[2]
+failures = 0
+
+
+def ok(name):
+    print("ok   " + name)
+
+
+def bad(name, why):
+    global failures
+    failures += 1
+    print("FAIL %s: %s" % (name, why))
+
+
+def cli(*args):
+    p = subprocess.run([BIN] + [str(a) for a in args], capture_output=True, text=True)
+    return p.returncode, p.stdout, p.stderr
+
+
+def same_as_cli(name, table, args, drop_header=False):
+    """table (dict of arrays) printed with %.12g equals `BIN args` stdout."""
+    rc, out, err = cli(*args)
+    if rc != 0:
+        return bad(name, "whirl %s: exit %d: %s" % (" ".join(map(str, args)), rc, err[:300]))
+    lines = out.splitlines()
+    header = lines[0].split("\t")
+    if list(table) != header:
+        return bad(name, "columns %s, the command prints %s" % (list(table), header))
+    rows = [l.split("\t") for l in lines[1:]]
+    n = len(next(iter(table.values())))
+    if n != len(rows):
+        return bad(name, "%d rows, the command prints %d" % (n, len(rows)))
+    if n == 0:
+        return bad(name, "no rows to compare (a test that compares nothing)")
+    for i, row in enumerate(rows):
+        mine = ["%.12g" % table[k][i] for k in header]
+        if mine != row:
+            return bad(name, "row %d: module %s, command %s" % (i, mine, row))
+    ok("%s (%d rows x %d columns identical)" % (name, n, len(header)))
+
+
+def raises(name, fn, want_message, want_status="EINVAL"):
+    """fn() raises whirl.Error whose message is want_message."""
+    try:
+        fn()
+    except whirl.Error as e:
+        if not isinstance(e, RuntimeError):
+            return bad(name, "whirl.Error is not a RuntimeError")
+        if str(e) != want_message:
+            return bad(name, "message %r, wanted %r" % (str(e), want_message))
+        if e.status != want_status:
+            return bad(name, "status %s, wanted %s" % (e.status, want_status))
+        return ok(name)
+    except Exception as e:  # noqa: BLE001 - any other exception is the failure
+        return bad(name, "raised %r, not whirl.Error" % (e,))
+    bad(name, "no exception")
+
+
+def cli_message(args, prefix):
+    """The why-part of the command's one-line error (after `prefix`)."""
+    rc, _, err = cli(*args)
+    line = err.strip()
+    if rc != 2 or not line.startswith(prefix):
+        return None
+    return line[len(prefix):]
+
+
+# --- the linear model ---------------------------------------------------
+same_as_cli("linear: default problem, sweep",
+            whirl.linear(sp="0.1:1e4:13"), ["linear", "--sp", "0.1:1e4:13"])
+same_as_cli("linear: psi, E, slenderness, Sp array",
+            whirl.linear(psi=22.5, slenderness=40, eccentricity=0.03,
+                         sp=whirl.sp_values(0.5, 2e5, 9)),
+            ["linear", "--psi", 22.5, "--slenderness", 40, "--eccentricity", 0.03,
+             "--sp", "0.5:2e5:9"])
+same_as_cli("linear: drag ratio, one Sp",
+            whirl.linear(psi=7, drag_ratio=0.6, sp=952.6),
+            ["linear", "--psi", 7, "--drag-ratio", 0.6, "--sp", 952.6])
+same_as_cli("linear --folds", whirl.linear(folds=True, eccentricity=0.01),
+            ["linear", "--folds", "--eccentricity", 0.01])
+same_as_cli("linear --cusp", whirl.linear(cusp=True, psi=30), ["linear", "--cusp", "--psi", 30])
+
+# --- steady states of the rod -------------------------------------------
+same_as_cli("steady: with twist",
+            whirl.steady(psi=15, sp="0.1:1e4:9", segments=40),
+            ["steady", "--psi", 15, "--sp", "0.1:1e4:9", "--segments", 40])
+same_as_cli("steady: no twist, E > 0",
+            whirl.steady(psi=10, eccentricity=0.05, sp="1:300:5", segments=30, no_twist=True),
+            ["steady", "--psi", 10, "--eccentricity", 0.05, "--sp", "1:300:5",
+             "--segments", 30, "--no-twist"])
+same_as_cli("steady --actuation A (linear amplitude)",
+            whirl.steady(sp="1:100:3", segments=30, no_twist=True, actuation="A"),
+            ["steady", "--sp", "1:100:3", "--segments", 30, "--no-twist", "--actuation", "A"])
+same_as_cli("steady --actuation A --txy",
+            whirl.steady(sp=10, segments=30, no_twist=True, actuation="A", txy="0.1:10:3"),
+            ["steady", "--sp", 10, "--segments", 30, "--no-twist", "--actuation", "A",
+             "--txy", "0.1:10:3"])
+
+# --- continuation --------------------------------------------------------
+same_as_cli("continue: the rod's branch with stability",
+            whirl.continuation(sp=(1, 1e3), segments=30),
+            ["continue", "--sp", "1:1e3", "--segments", 30])
+same_as_cli("continue --folds --no-twist",
+            whirl.continuation(sp="1:1e3", segments=30, no_twist=True, folds=True),
+            ["continue", "--sp", "1:1e3", "--segments", 30, "--no-twist", "--folds"])
+same_as_cli("continue --linear",
+            whirl.continuation(sp="0.1:1e4", eccentricity=0.02, linear=True),
+            ["continue", "--sp", "0.1:1e4", "--eccentricity", 0.02, "--linear"])
+c = whirl.continuation(sp=(1, 1e3), segments=30, folds=True)
+if c["stable"].dtype.kind == "i" and len(c["Sp"]) == 2:
+    ok("continuation: two folds, stable as integers")
+else:
+    bad("continuation folds", repr(c))
+
+# --- errors carry whirl's message ----------------------------------------
+for args, kw, prefix in [
+        (["linear", "--psi", 95], dict(psi=95), "whirl linear: --psi: "),
+        (["linear", "--eccentricity", -1], dict(eccentricity=-1),
+         "whirl linear: --eccentricity: "),
+        (["linear", "--slenderness", 1.2], dict(slenderness=1.2),
+         "whirl linear: --slenderness: "),
+        (["linear", "--psi", 0], dict(psi=0), "whirl linear: --psi: "),
+        (["linear", "--sp", "0:1:3"], dict(sp="0:1:3"), "whirl linear: --sp: "),
+        (["linear", "--sp", "1:x"], dict(sp="1:x"), "whirl linear: --sp: ")]:
+    why = cli_message(args, prefix)
+    if why is None:
+        bad("error %s" % kw, "the command did not fail with %r" % prefix)
+        continue
+    # the module's message: the keyword, then the command's reason
+    try:
+        whirl.linear(**kw)
+        bad("error %s" % kw, "no exception")
+    except whirl.Error as e:
+        if str(e).endswith(why) and e.status == "EINVAL":
+            ok("error %s: %s" % (kw, e))
+        else:
+            bad("error %s" % kw, "message %r lacks the command's %r" % (str(e), why))
+why = cli_message(["steady", "--segments", 1, "--sp", 1], "whirl steady: --segments: ")
+raises("steady: segments = 1", lambda: whirl.steady(segments=1, sp=1), "segments: " + str(why))
+raises("steady: A needs no twist", lambda: whirl.steady(actuation="A", sp=1),
+       "actuation: A needs no twist (the pin has no twist yet)")
+raises("steady: negative Sp in an array", lambda: whirl.steady(sp=[1, -2], segments=20),
+       "sp: value 1 is -2: must be finite and > 0")
+raises("continuation: MIN < MAX", lambda: whirl.continuation(sp=(10, 1)),
+       "sp: [10, 1]: need 0 < MIN < MAX, finite")
+raises("linear: NaN Sp", lambda: whirl.linear(sp=float("nan")),
+       "sp: value 0 is nan: must be finite and > 0")
+
+# --- run a scene, read its file -------------------------------------------
+out_cli, out_py = os.path.join(TMP, "cli.h5"), os.path.join(TMP, "py.h5")
+rc, out, err = cli("run", "scenes/default.ini", "-o", out_cli, "--set", "drive.rpm=3",
+                   "--set", "output.frames=7")
+res = whirl.run("scenes/default.ini", out_py, {"drive.rpm": 3}, **{"output.frames": 7})
+if rc == 0:
+    lines = out.splitlines()
+    mine = ["%.12g" % res[k][0] for k in whirl.COLUMNS]
+    if lines[0].split("\t") == list(res) and lines[1].split("\t") == mine:
+        ok("run: the observables the command prints")
+    else:
+        bad("run", "module %s, command %s" % (mine, lines))
+else:
+    bad("run (command)", err[:300])
+f = whirl.read(out_py)
+g = whirl.read(out_cli)
+if f.attrs.get("program") == "whirl" and f.attrs.get("model") == "linear" \
+        and f.attrs.get("complete") == 1:
+    ok("read: root attributes program, model, complete")
+else:
+    bad("read: root attributes", repr(f.attrs))
+fz = f["observables"]["Fz"]
+if fz.units == "kappa/L^2" and fz.description and fz.shape == () \
+        and "%.12g" % fz == "%.12g" % res["Fz"][0]:
+    ok("read: /observables/Fz with units and description, = run's Fz")
+else:
+    bad("read: Fz", "%r units %r description %r" % (fz, fz.units, fz.description))
+r = f["shape"]["r"]
+if r.shape == (7, 101, 3) and r.units == "L" and np.array_equal(r, g["shape"]["r"]):
+    ok("read: /shape/r (frames x points x 3) as the command's file")
+else:
+    bad("read: shape", "%s %r" % (r.shape, r.units))
+missing = []
+
+
+def every_dataset(grp, path=""):
+    for k, v in grp.items():
+        if isinstance(v, whirl.Group):
+            every_dataset(v, path + "/" + k)
+        elif not (v.units and v.description):
+            missing.append(path + "/" + k)
+
+
+every_dataset(f)
+if not missing:
+    ok("read: every dataset has units and description")
+else:
+    bad("read: attributes", "missing on %s" % missing)
+
+# a rod run, short; its file read back
+rod = os.path.join(TMP, "rod.h5")
+res = whirl.run("scenes/rod-sp10.ini", rod, {"numerics.t_end": 20, "output.interval": 5,
+                                             "rod.segments": 20})
+h = whirl.read(rod)
+ser = h["series"]
+x, t = ser.get("r"), ser.get("time")
+if x is not None and t is not None and x.shape == (5, 21, 3) and t.shape == (5,) \
+        and abs(float(t[-1]) - 20) < 1e-9 and t.units == "s" and x.units == "L" \
+        and "%.12g" % ser["Fz"][-1] == "%.12g" % res["Fz"][0]:
+    ok("run + read: a rod run's /series (5 frames, 21 nodes, last Fz = run's)")
+else:
+    bad("rod run", "series %s" % {k: getattr(v, "shape", None) for k, v in ser.items()})
+
+# bad input: the scene parser's one line, and nothing written
+why = cli("run", "scenes/default.ini", "-o", os.path.join(TMP, "no.h5"), "--set",
+          "drive.bogus=1")[2].strip()
+raises("run: unknown key, the command's message",
+       lambda: whirl.run("scenes/default.ini", os.path.join(TMP, "no2.h5"), {"drive.bogus": 1}),
+       why)
+rc, _, err = cli("run", os.path.join(TMP, "none.ini"))
+raises("run: missing scene file, the command's message",
+       lambda: whirl.run(os.path.join(TMP, "none.ini")), err.strip(),
+       "EINVAL" if rc == 2 else "EIO")
+left = [n for n in os.listdir(TMP) if n.startswith("no")]
+if not left:
+    ok("run: nothing written on bad input")
+else:
+    bad("run: files written on bad input", repr(left))
+try:
+    whirl.read(os.path.join(TMP, "none.h5"))
+    bad("read: missing file", "no exception")
+except whirl.Error as e:
+    ok("read: missing file raises whirl.Error (%s)" % e.status)
+
+sys.exit(1 if failures else 0)
