@@ -192,10 +192,18 @@ Libs.private: $(PC_LIBS_PRIVATE)
 endef
 export WHIRL_PC
 
-$(BUILD)/whirl.1: $(BIN)
+# The man page from `whirl --help` and `--version` (help2man), with every
+# command's --help as a section of its own.
+CMDS := linear steady continue run
+$(BUILD)/whirl.1: $(BIN) Makefile
 	@mkdir -p $(dir $@)
+	$(Q)for c in $(CMDS); do \
+	  printf '[WHIRL %s]\n.nf\n' "$$(echo $$c | tr a-z A-Z)"; \
+	  ./$(BIN) $$c --help | sed -e 's/\\/\\e/g' -e "s/^[.']/\\\\\&&/"; \
+	  printf '.fi\n'; \
+	done >$(BUILD)/whirl.h2m
 	$(Q)help2man --no-info --name='elastic filaments rotating in viscous flow' \
-	  --output=$@ ./$(BIN)
+	  --include=$(BUILD)/whirl.h2m --output=$@ ./$(BIN)
 
 # DESTDIR (staging) is honoured; PREFIX is what whirl.pc records.
 install: all $(BUILD)/whirl.1

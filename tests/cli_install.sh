@@ -67,7 +67,8 @@ LD_LIBRARY_PATH="$P/lib" "$TMPD/lp" -1 >/dev/null 2>"$ERR"; rc=$?
 # the installed program, man page and Python module
 [ "$("$P/bin/whirl" --version)" = "whirl $V" ] && ok "installed whirl --version" || bad "installed --version" "$("$P/bin/whirl" --version)"
 grep -q '^\.TH WHIRL "1"' "$P/share/man/man1/whirl.1" && grep -q 'continue' "$P/share/man/man1/whirl.1" \
-  && grep -q "$V" "$P/share/man/man1/whirl.1" && ok "man page whirl.1 (help2man: title, version, commands)" \
+  && grep -q "$V" "$P/share/man/man1/whirl.1" && grep -q 'WHIRL RUN' "$P/share/man/man1/whirl.1" \
+  && grep -q -- '--resume' "$P/share/man/man1/whirl.1" && ok "man page whirl.1 (help2man: title, version, commands, each command's options)" \
   || bad "man page" "$(head -n 5 "$P/share/man/man1/whirl.1")"
 got=$(env -u WHIRL_LIB PYTHONDONTWRITEBYTECODE=1 PYTHONPATH="$P/lib/python3/dist-packages" /usr/bin/python3 -c \
   'import whirl; print(whirl.LIBRARY); print("%.12g" % whirl.linear(sp=952.6)["Fz"][0])' 2>&1)

@@ -33,15 +33,23 @@ static const struct {
     {"run", whirl_cmd_run, "run a scene file and write its HDF5 output"},
 };
 
+/* The layout help2man reads (the man page whirl.1 is made from it):
+ * "Usage:" lines, a paragraph, then sections "Name:" with indented items. */
 static void usage(FILE *f)
 {
-  fprintf(f, "usage: whirl COMMAND [options]   (whirl COMMAND --help for its options)\n\n"
-             "whirl %s: elastic filaments rotating in viscous flow.\n\ncommands:\n",
+  fprintf(f, "Usage: whirl COMMAND [options]\n"
+             "  or:  whirl COMMAND --help   (every option of COMMAND, its unit and default)\n"
+             "  or:  whirl --version\n\n"
+             "whirl %s: elastic filaments rotating in viscous flow.\n\nCommands:\n",
           WHIRL_VERSION);
   for (size_t i = 0; i < sizeof commands / sizeof *commands; i++) {
     fprintf(f, "  %-10s %s\n", commands[i].name, commands[i].what);
   }
-  fprintf(f, "\nexit status: 0 success, 1 numerical failure, 2 bad usage or bad input\n");
+  fprintf(f, "\nExit status:\n"
+             "  0          success\n"
+             "  1          numerical failure\n"
+             "  2          bad usage or bad input (one line on stderr)\n"
+             "  130, 143   a run stopped by SIGINT, SIGTERM (its file keeps the frames so far)\n");
 }
 
 int main(int argc, char **argv)
