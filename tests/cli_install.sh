@@ -9,8 +9,10 @@
 P=$TMPD/prefix
 mkdir -p "$P/lib"
 echo keep >"$P/lib/not-whirl.txt"   # a file install did not put there
-# The product build (no sanitizer suffix), whatever make called this test with.
-mk() { env -u MAKEFLAGS -u MFLAGS -u MAKELEVEL -u WHIRL_LIB make --no-print-directory -s "$@"; }
+# The product build (no sanitizer suffix), whatever make called this test with
+# (make exports its command-line variables: make sanitize sets these).
+mk() { env -u MAKEFLAGS -u MFLAGS -u MAKELEVEL -u WHIRL_LIB -u BUILD_SUFFIX -u OPT -u EXTRA_CFLAGS \
+  -u EXTRA_LDFLAGS make --no-print-directory -s "$@"; }
 
 expect "make install PREFIX=tmp" 0 mk install PREFIX="$P"
 V=$(sed -n 's/^#define WHIRL_VERSION "\(.*\)"/\1/p' include/whirl/version.h)

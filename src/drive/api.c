@@ -42,8 +42,11 @@ int whirl_api_check(const whirl_api_problem *pb)
   if (!(pb->psi_deg >= 0 && pb->psi_deg < 90)) {
     WHIRL_FAIL(WHIRL_EINVAL, "psi: %g deg is outside [0, 90)", pb->psi_deg);
   }
-  if (!(pb->eccentricity >= 0 && isfinite(pb->eccentricity))) {
-    WHIRL_FAIL(WHIRL_EINVAL, "eccentricity: %g must be finite and >= 0", pb->eccentricity);
+  if (!(pb->eccentricity >= 0)) {
+    WHIRL_FAIL(WHIRL_EINVAL, "eccentricity: %g must be >= 0", pb->eccentricity);
+  }
+  if (!isfinite(pb->eccentricity)) {
+    WHIRL_FAIL(WHIRL_EINVAL, "eccentricity: %g must be finite", pb->eccentricity);
   }
   if (pb->drag_ratio != 0) {
     if (!(pb->drag_ratio > 0 && isfinite(pb->drag_ratio))) {
