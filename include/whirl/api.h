@@ -11,7 +11,6 @@
 #ifndef WHIRL_API_H
 #define WHIRL_API_H
 
-#include "whirl/observables.h"
 
 typedef struct {
   double psi_deg;      /* tilt of the clamped tangent from the axis [deg], in [0, 90) */
