@@ -162,9 +162,9 @@ raises("linear: NaN Sp", lambda: whirl.linear(sp=float("nan")),
 
 # --- run a scene, read its file -------------------------------------------
 out_cli, out_py = os.path.join(TMP, "cli.h5"), os.path.join(TMP, "py.h5")
-rc, out, err = cli("run", "scenes/default.ini", "-o", out_cli, "--set", "drive.rpm=3",
+rc, out, err = cli("run", "scenes/default-linear.ini", "-o", out_cli, "--set", "drive.rpm=3",
                    "--set", "output.frames=7")
-res = whirl.run("scenes/default.ini", out_py, {"drive.rpm": 3}, **{"output.frames": 7})
+res = whirl.run("scenes/default-linear.ini", out_py, {"drive.rpm": 3}, **{"output.frames": 7})
 if rc == 0:
     lines = out.splitlines()
     mine = ["%.12g" % res[k][0] for k in whirl.COLUMNS]
@@ -224,10 +224,10 @@ else:
     bad("rod run", "series %s" % {k: getattr(v, "shape", None) for k, v in ser.items()})
 
 # bad input: the scene parser's one line, and nothing written
-why = cli("run", "scenes/default.ini", "-o", os.path.join(TMP, "no.h5"), "--set",
+why = cli("run", "scenes/default-linear.ini", "-o", os.path.join(TMP, "no.h5"), "--set",
           "drive.bogus=1")[2].strip()
 raises("run: unknown key, the command's message",
-       lambda: whirl.run("scenes/default.ini", os.path.join(TMP, "no2.h5"), {"drive.bogus": 1}),
+       lambda: whirl.run("scenes/default-linear.ini", os.path.join(TMP, "no2.h5"), {"drive.bogus": 1}),
        why)
 rc, _, err = cli("run", os.path.join(TMP, "none.ini"))
 raises("run: missing scene file, the command's message",

@@ -16,6 +16,7 @@
 #include "whirl/rod.h"
 #include "whirl/run.h"
 #include "whirl/scene.h"
+#include "whirl/stability.h"
 #include "whirl/steady.h"
 #include "whirl/version.h"
 
@@ -226,7 +227,7 @@ static int pinned_state(whirl_steady *sd, const whirl_api_problem *pb, double sp
   row[6] = whirl_rod_base_tilt(rod, whirl_steady_state(sd)) * 180 / M_PI;
   row[7] = amp;
   row[8] = row[9] = 0;
-  const int stable = whirl_rate_stability(rod, sp, whirl_steady_state(sd), &row[8], &row[9]);
+  const int stable = whirl_stability_rate(rod, sp, whirl_steady_state(sd), &row[8], &row[9]);
   if (stable < 0) {
     WHIRL_FAIL(WHIRL_ENUMERIC, "steady: the stability at Sp = %g could not be computed", sp);
   }
