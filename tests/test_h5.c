@@ -410,6 +410,7 @@ TEST(bad_arguments)
   CHECK(whirl_h5_attr_string(h, "/", "s", NULL) == WHIRL_EINVAL, "NULL string");
   CHECK(whirl_h5_write(h, "/x", 4, d, x, NULL, NULL) == WHIRL_OK, "rank 4: %s",
         whirl_error_message());
+  whirl_error_clear(); /* the failures above were expected: the next message is the write's */
   CHECK(whirl_h5_write(h, "/x", 4, d, x, NULL, NULL) == WHIRL_EIO, "dataset written twice");
   CHECK(strstr(whirl_error_message(), "/x") != NULL, "message '%s'", whirl_error_message());
   CHECK(whirl_h5_attr_double(h, "/x/y", "a", 1.0) == WHIRL_EIO, "group below a dataset");

@@ -49,6 +49,7 @@ static const char *path_of(const char *name)
 /* Fresh scene from text (written to DIR/name); returns whirl_scene_load's status. */
 static int load(whirl_scene *sc, const char *name, const char *text)
 {
+  whirl_error_clear(); /* a new operation: the last test's failure is handled */
   whirl_scene_init(sc);
   return whirl_scene_load(sc, put(name, text));
 }
@@ -95,6 +96,7 @@ static const char full_scene[] = "; a test scene\n"          /* 1 */
 #define CHECK_MSG_CODE(code, st, ...)                                                              \
   do {                                                                                             \
     char want_[1024];                                                                              \
+    whirl_error_clear(); /* the last failure is handled: st's message starts afresh */            \
     const char *msg_ = whirl_error_message();                                                      \
     snprintf(want_, sizeof want_, __VA_ARGS__);                                                    \
     CHECK((st) == (code), "status %d, wanted %d; message '%s'", (st), (code), msg_);               \

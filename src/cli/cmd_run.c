@@ -164,12 +164,12 @@ static int scene_of(const char *h5, whirl_scene *sc, const cli_list *sets)
     st = whirl_h5_read_attr_string(h5, "/scene", "source", src, sizeof src);
   }
   if (st == WHIRL_OK && whirl_h5_read_attr_string(h5, "/scene", "overrides", ovr, sizeof ovr)) {
-    ovr[0] = '\0';
+    ovr[0] = '\0'; /* optional */
+    whirl_error_clear();
   }
   if (st != WHIRL_OK) {
     free(text);
-    return whirl_error_set(WHIRL_EINVAL, "%s: not a whirl rod run to resume (%s)", h5,
-                           whirl_error_message());
+    return whirl_error_cause(WHIRL_EINVAL, "%s: not a whirl rod run to resume", h5);
   }
   snprintf(tmp, sizeof tmp, "/tmp/whirl-resume-%ld.ini", (long)getpid());
   FILE *f = fopen(tmp, "w");

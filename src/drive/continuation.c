@@ -262,6 +262,7 @@ int whirl_continue(const whirl_rod_params *p, double sp0, double sp1, whirl_bran
     const int it = corrector(&c, c.y, c.mu, c.ty, c.tmu, h, &mun);
     if (it < 0 || tangent(&c, c.yn, mun, c.ty, c.tmu, c.tyn, &tmn) != WHIRL_OK) {
       s.rejected++;
+      whirl_error_clear(); /* retried with a shorter step (or reported below) */
       ds = h / 2;
       if (ds < ds_min) {
         st = whirl_error_set(WHIRL_ENUMERIC,

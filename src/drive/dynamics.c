@@ -206,9 +206,7 @@ int whirl_dyn_run(whirl_rod *rod, const whirl_dyn_config *c, double *y, whirl_dy
   if (dae == NULL) {
     free(yp);
     free(id);
-    char why[512]; /* the message is rewritten from itself: copy it first */
-    snprintf(why, sizeof why, "%s", whirl_error_message());
-    WHIRL_FAIL(WHIRL_ENUMERIC, "dynamics: cannot set up IDA (%s)", why);
+    return whirl_error_cause(WHIRL_ENUMERIC, "dynamics: cannot set up IDA");
   }
   double t = c->t_start;
   const double last_kink = c->nsched > 0 ? c->sched_t[c->nsched - 1] : 0;

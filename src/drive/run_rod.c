@@ -346,10 +346,12 @@ static int close_rod(const whirl_scene *sc, const char *out_path, frames *fr,
   /* the XDMF lists every frame of the file, resumed runs' earlier ones too */
   double *times = malloc((size_t)fr->flushed * sizeof *times);
   size_t nt = 0;
-  if (times == NULL ||
-      whirl_h5_read(out_path, "/series/time", times, (size_t)fr->flushed, &nt) != WHIRL_OK) {
+  if (times == NULL) {
+    return whirl_error_set(WHIRL_ENOMEM, "%s: no memory for the times of the XDMF", out_path);
+  }
+  if (whirl_h5_read(out_path, "/series/time", times, (size_t)fr->flushed, &nt) != WHIRL_OK) {
     free(times);
-    return whirl_error_set(WHIRL_EIO, "%s: cannot read the times back for the XDMF", out_path);
+    return whirl_error_cause(WHIRL_EIO, "%s: cannot read the times back for the XDMF", out_path);
   }
   st = whirl_xdmf_write(xmf, base, times, (int)nt, fr->nodes);
   free(times);
@@ -426,7 +428,9 @@ static int read_all(const char *file, const char *path, double **data, size_t *c
   double dummy;
   size_t n = 0;
   *data = NULL;
-  (void)whirl_h5_read(file, path, &dummy, 0, &n); /* fails for want of room, gives the count */
+  if (whirl_h5_read(file, path, &dummy, 0, &n) != WHIRL_OK) {
+    whirl_error_clear(); /* fails for want of room on purpose: it gives the count */
+  }
   if (n == 0) {
     return whirl_error_set(WHIRL_EINVAL, "%s: %s is missing or empty", file, path);
   }
@@ -476,9 +480,7 @@ static int resume_from(const char *out_path, frames *fr, double *y, int n, whirl
   }
   if ((st = whirl_h5_read(out_path, "/checkpoint/y", y, (size_t)n, &got)) != WHIRL_OK ||
       (st = whirl_h5_read_attr_double(out_path, "/checkpoint", "t", &t)) != WHIRL_OK) {
-    char why[512]; /* the message is rewritten from itself: copy it first */
-    snprintf(why, sizeof why, "%s", whirl_error_message());
-    return whirl_error_set(WHIRL_EINVAL, "%s: no checkpoint to resume from (%s)", out_path, why);
+    return whirl_error_cause(WHIRL_EINVAL, "%s: no checkpoint to resume from", out_path);
   }
   if (got != (size_t)n) {
     WHIRL_FAIL(WHIRL_EINVAL, "%s: the checkpoint has %zu unknowns, the scene %d", out_path, got, n);
@@ -540,9 +542,7 @@ static int pinned_steady(const whirl_rod_params *rp, const whirl_dyn_config *cfg
   if (st == WHIRL_OK) {
     memcpy(y, whirl_steady_state(sd), (size_t)n * sizeof *y);
   } else {
-    char why[768];
-    snprintf(why, sizeof why, "%s", whirl_error_message());
-    st = whirl_error_set(st, "run: drive.start = steady: %s", why);
+    st = whirl_error_cause(st, "run: drive.start = steady");
   }
   whirl_steady_free(sd);
   return st;
@@ -663,15 +663,13 @@ static int run_rod(const whirl_scene *sc, const char *out_path, const char *comm
   /* a finished run, and what an interrupted or failed one computed
    * (complete = 0), are closed cleanly; the checkpoints have kept them */
   if (fr.h != NULL) {
-    char why[1024];
-    snprintf(why, sizeof why, "%s", whirl_error_message());
     res->wall_time = now() - fr.wall0;
     const int ok = st == WHIRL_OK;
     const int wst = close_rod(sc, out_path, &fr, res, ok);
-    if (wst != WHIRL_OK) {
+    if (ok) { /* the first error wins: a failure to close follows the run's */
       st = wst;
-    } else if (!ok) {
-      whirl_error_set(st, "%s; the frames so far are in %s (complete = 0)", why, out_path);
+    } else if (wst == WHIRL_OK) {
+      whirl_error_note("the frames so far are in %s (complete = 0)", out_path);
     }
   }
   frames_free(&fr);

@@ -124,10 +124,11 @@ int whirl_steady_goto(whirl_steady *st, double sp)
   if (st->sp == 0) { /* from the straight rod, at a small Sp first */
     const double s0 = fmin(sp, 1.0);
     if (solve_at(st, s0) != WHIRL_OK) {
-      char why[512];
-      snprintf(why, sizeof why, "%s", whirl_error_message());
-      WHIRL_FAIL(WHIRL_ENUMERIC, "steady: no solution from the straight rod at Sp = %g: %s%s", s0,
-                 why, too_fine(st));
+      whirl_error_cause(WHIRL_ENUMERIC, "steady: no solution from the straight rod at Sp = %g", s0);
+      if (*too_fine(st)) {
+        whirl_error_note("%s", too_fine(st) + 2);
+      }
+      return WHIRL_ENUMERIC;
     }
   }
   double step = log(sp / st->sp), done = 0;
@@ -145,6 +146,7 @@ int whirl_steady_goto(whirl_steady *st, double sp)
       step = h * 1.5; /* grow back after a success */
       continue;
     }
+    whirl_error_clear(); /* retried with a smaller step (or reported below) */
     step = h / 4;
     if (fabs(step) < 1e-4 * fmax(first, 1e-3)) {
       WHIRL_FAIL(WHIRL_ENUMERIC,
@@ -194,6 +196,7 @@ int whirl_steady_pinned(whirl_steady *st, double sp, const double m[3])
       h *= 1.5;
       continue;
     }
+    whirl_error_clear(); /* retried with a smaller step (or reported below) */
     h /= 4;
     if (h < 1e-4) {
       const double ma[3] = {a * m[0], a * m[1], a * m[2]};

@@ -367,9 +367,7 @@ int whirl_torque_dae_run(whirl_rod *rod, const whirl_dyn_config *c, double *y, d
                          c->rtol, c->atol, 1e3, 500000, tdae_describe, tdae_jac};
   if ((dae = whirl_dae_alloc(&p, t, yy, yp)) == NULL ||
       whirl_dae_set_init_step(dae, prestep(c)) != WHIRL_OK) {
-    char why[512]; /* the message is rewritten from itself: copy it first */
-    snprintf(why, sizeof why, "%s", whirl_error_message());
-    st = whirl_error_set(WHIRL_ENUMERIC, "torque run: cannot set up IDA (%s)", why);
+    st = whirl_error_cause(WHIRL_ENUMERIC, "torque run: cannot set up IDA");
     goto done;
   }
   int stop = 0;

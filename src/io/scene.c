@@ -594,6 +594,7 @@ static int file_status(const scene_file *f, int ret)
   }
   if (ret > 0 && (f->status == WHIRL_OK || ret < f->err_line)) {
     scene_loc at = {f->at.origin, ret};
+    whirl_error_clear(); /* the earliest line's error is reported, not a later key's */
     return fail_at(&at, NULL, "syntax error (expected '[section]' or 'key = value')");
   }
   if (f->status == WHIRL_OK && ferror(f->fp)) {
@@ -908,10 +909,8 @@ static const char *speed_key(const whirl_scene *sc)
 static int derive(whirl_scene *sc)
 {
   const whirl_params *p = &sc->phys;
-  char why[512];
-  if (whirl_params_derive(&sc->phys) != WHIRL_OK) {
-    snprintf(why, sizeof why, "%s", whirl_error_message()); /* fail_key overwrites it */
-    return fail_key(sc, derive_culprit(p), "%s", why);
+  if (whirl_params_derive(&sc->phys) != WHIRL_OK) { /* "FILE:LINE: key: " before it */
+    return fail_key(sc, derive_culprit(p), "%s", whirl_error_message());
   }
   if (!positive(p->tau)) {
     return fail_key(sc, tau_culprit(p),
