@@ -1,0 +1,30 @@
+#!/bin/sh
+# cli_errors.sh: the first error reaches the user (issue 9, defect 9): a
+# message formatted from itself is not garbled, and a failure while closing
+# after a real one is appended to it instead of replacing it.
+. tests/lib_cli.sh
+
+# --resume of a file that does not exist: exit 2, one line, said once
+# (it was "nope.h5: not a whirl rod run to resume (nope.h5: not a whirl rod
+# run to resume (rectory)": the message formatted into itself)
+case $BIN in /*) ABS=$BIN ;; *) ABS=$PWD/$BIN ;; esac
+cd "$TMPD" || exit 1
+expect "resume of a missing file refused" 2 "$ABS" run --resume nope.h5
+cd "$OLDPWD" || exit 1
+grep_err "says why" '^whirl run: nope\.h5: not a whirl rod run to resume: nope\.h5: cannot open: No such file or directory$'
+[ "$(grep -o 'not a whirl rod run' "$ERR" | wc -l)" -eq 1 ] && ok "said once" || bad "said once" "$(cat "$ERR")"
+[ "$(wc -l <"$ERR")" -eq 1 ] && ok "one line" || bad "one line" "$(cat "$ERR")"
+[ ! -e "$TMPD/nope.h5" ] && ok "nothing written" || bad "nothing written" "nope.h5 created"
+
+# a run stopped by SIGINT whose output directory was removed meanwhile: the
+# stop (exit 130, "stopped at") stays first, the failure to close follows
+# (it was exit 1 with only "cannot read the times back for the XDMF")
+mkdir "$TMPD/gone"
+LONG="scenes/rod-sp1000.ini --set numerics.steady_tol=0 --set numerics.t_end=1e6 --set output.interval=5"
+(sleep 0.8; rm -rf "$TMPD/gone") &
+expect "stopped run, directory removed: the stop's exit" 130 timeout --preserve-status -s INT 1.5 $BIN run $LONG -o "$TMPD/gone/x.h5"
+wait
+grep_err "the stop first" '^whirl run: run: stopped at t = [^;]* s \([0-9]+ frames kept\); also: .*gone/x\.h5: cannot'
+[ "$(grep -c 'whirl run:' "$ERR")" -eq 1 ] && ok "one message line" || bad "one message line" "$(grep 'whirl run:' "$ERR")"
+
+finish
