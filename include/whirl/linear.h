@@ -13,7 +13,13 @@
  *  - Sp > 1: four exponentials, each written about the end it decays from,
  *    exp(-q_n (s - s_n)), so none overflows; the 4x4 boundary system is
  *    solved by block elimination, which keeps the exponentially small
- *    amplitudes to full relative accuracy (Sp up to 1e12 and beyond).
+ *    amplitudes to full relative accuracy (Sp up to 1e12 and beyond);
+ *  - lambda = Sp^(1/4) >= WHIRL_LINEAR_ASYM_LAMBDA: the far amplitudes, of
+ *    order e^{-lambda sin(pi/8)}, underflow (below 1e-308 from Sp ~ 1e13):
+ *    they are kept scaled by e^{q_0} (from the semi-infinite far-end
+ *    problem, exact to e^{-0.54 lambda}), W(1) and the wrapping angle come
+ *    from the closed forms of the semi-infinite clamped problem, exact to
+ *    e^{-lambda sin(pi/8)} relative (docs/model.md).
  * All observables are closed forms in the boundary values W^(k)(0), W(1)
  * (docs/model.md derives them); only the wrapping angle needs the curve,
  * which is followed by sampling with a guaranteed bound on the phase step.
@@ -28,10 +34,15 @@
 /* Sp at and below which the series representation is used. */
 #define WHIRL_LINEAR_SERIES_SP 1.0
 
+/* lambda at and above which the far end is taken in its asymptotic form
+ * (Sp = 256^4 = 4.3e9; the neglected terms are e^{-98} relative). */
+#define WHIRL_LINEAR_ASYM_LAMBDA 256.0
+
 typedef struct {
   double sp, psi, ecc;     /* the problem: Sp > 0, psi [rad] >= 0, E >= 0 */
   double lambda;           /* Sp^(1/4) */
   int series;              /* 1: series representation, 0: exponentials */
+  int far_scaled;          /* 1: c[1], c[2] are the far amplitudes times e^{q[0]} */
   double complex c[4];     /* exponential amplitudes (series == 0) */
   double complex q[4];     /* wavenumbers lambda rho_n */
   double complex a[4];     /* W(0), W'(0), W''(0), W'''(0) */

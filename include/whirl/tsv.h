@@ -1,5 +1,11 @@
 /* whirl/tsv.h: the tab-separated tables whirl prints on stdout.
- * One header line, then rows; numbers with 12 significant digits. */
+ * One header line, then rows; numbers with 12 significant digits.
+ *
+ * A non-finite number is never printed: a row holding one is refused whole
+ * (nothing of it is written), the function returns WHIRL_ENUMERIC with the
+ * message "POINT: COLUMN = VALUE is not finite ..." (whirl_error_message),
+ * and the refusal is remembered (whirl_tsv_refused) so that a program can
+ * fail at its end even where a caller did not look at the status. */
 #ifndef WHIRL_TSV_H
 #define WHIRL_TSV_H
 
@@ -10,11 +16,21 @@
 /* "Sp\tFz\tTz\tTxy\tdelta\tdtheta" (+ extra columns, tab-separated, or NULL) */
 void whirl_tsv_observables_header(FILE *f, const char *extra);
 
-/* One row of observables; extra values appended when nextra > 0. */
-void whirl_tsv_observables_row(FILE *f, const whirl_observables *o, const double *extra,
-                               int nextra);
+/* One row of observables; extra values appended when nextra > 0.
+ * WHIRL_ENUMERIC (nothing printed) if any value is not finite. */
+int whirl_tsv_observables_row(FILE *f, const whirl_observables *o, const double *extra,
+                              int nextra);
 
-/* One number as whirl prints it (%.12g). */
-void whirl_tsv_number(FILE *f, double v);
+/* One row of n values under the given column names (for the message);
+ * the point is named by the first column.  WHIRL_ENUMERIC (nothing
+ * printed) if any value is not finite. */
+int whirl_tsv_row(FILE *f, const char *const *columns, const double *v, int n);
+
+/* One number as whirl prints it (%.12g); WHIRL_ENUMERIC (nothing printed)
+ * if it is not finite, the message naming column. */
+int whirl_tsv_number(FILE *f, const char *column, double v);
+
+/* The first refusal in this thread's output: its message, or NULL if none. */
+const char *whirl_tsv_refused(void);
 
 #endif

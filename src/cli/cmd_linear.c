@@ -37,10 +37,9 @@ static int do_sweep(const linear_args *a)
     whirl_observables o;
     int st = whirl_linear_point(cli_range_value(&a->pb.sp, i), a->pb.psi, a->pb.eccentricity,
                                 a->pb.ratio, &o);
-    if (st != WHIRL_OK) {
+    if (st != WHIRL_OK || (st = whirl_tsv_observables_row(stdout, &o, NULL, 0)) != WHIRL_OK) {
       return fail(st);
     }
-    whirl_tsv_observables_row(stdout, &o, NULL, 0);
   }
   return 0;
 }
@@ -56,7 +55,9 @@ static int do_folds(const linear_args *a)
   }
   whirl_tsv_observables_header(stdout, NULL);
   for (int i = 0; i < n; i++) {
-    whirl_tsv_observables_row(stdout, &f[i], NULL, 0);
+    if ((st = whirl_tsv_observables_row(stdout, &f[i], NULL, 0)) != WHIRL_OK) {
+      return fail(st);
+    }
   }
   fprintf(stderr, "folds=%d\n", n);
   return 0;
@@ -70,12 +71,11 @@ static int do_cusp(const linear_args *a)
     return fail(st);
   }
   printf("psi_deg\tE_c\tSp_c\n");
-  whirl_tsv_number(stdout, a->pb.psi_deg);
-  putchar('\t');
-  whirl_tsv_number(stdout, ec);
-  putchar('\t');
-  whirl_tsv_number(stdout, spc);
-  putchar('\n');
+  static const char *const cols[3] = {"psi_deg", "E_c", "Sp_c"};
+  const double v[3] = {a->pb.psi_deg, ec, spc};
+  if ((st = whirl_tsv_row(stdout, cols, v, 3)) != WHIRL_OK) {
+    return fail(st);
+  }
   return 0;
 }
 
@@ -121,16 +121,18 @@ static int do_shape(const linear_args *a)
     fprintf(stderr, "output=%s\n", a->out);
     return 0;
   }
+  static const char *const cols[5] = {"t", "s", "x", "y", "z"};
   printf("t\ts\tx\ty\tz\n");
-  for (int f = 0; f < a->frames; f++) {
-    for (int i = 0; i < a->points; i++) {
+  for (int f = 0; f < a->frames && st == WHIRL_OK; f++) {
+    for (int i = 0; i < a->points && st == WHIRL_OK; i++) {
       const double *p = r + ((size_t)f * (size_t)a->points + (size_t)i) * 3;
-      printf("%.12g\t%.12g\t%.12g\t%.12g\t%.12g\n", (double)f / a->frames,
-             a->points > 1 ? (double)i / (a->points - 1) : 0.0, p[0], p[1], p[2]);
+      const double v[5] = {(double)f / a->frames,
+                           a->points > 1 ? (double)i / (a->points - 1) : 0.0, p[0], p[1], p[2]};
+      st = whirl_tsv_row(stdout, cols, v, 5);
     }
   }
   free(r);
-  return 0;
+  return st == WHIRL_OK ? 0 : fail(st);
 }
 
 int whirl_cmd_linear(int argc, char **argv)

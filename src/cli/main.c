@@ -3,6 +3,7 @@
 #include <string.h>
 
 #include "cli/commands.h"
+#include "whirl/tsv.h"
 #include "whirl/version.h"
 
 static char command_line[4096];
@@ -62,7 +63,12 @@ int main(int argc, char **argv)
   }
   for (size_t i = 0; i < sizeof commands / sizeof *commands; i++) {
     if (strcmp(argv[1], commands[i].name) == 0) {
-      return commands[i].fn(argc - 2, argv + 2);
+      const int rc = commands[i].fn(argc - 2, argv + 2);
+      if (rc == 0 && whirl_tsv_refused() != NULL) { /* a non-finite number was not printed */
+        fprintf(stderr, "whirl %s: %s\n", argv[1], whirl_tsv_refused());
+        return 1;
+      }
+      return rc;
     }
   }
   fprintf(stderr, "whirl: '%s' is not a command (see whirl --help)\n", argv[1]);

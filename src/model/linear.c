@@ -303,6 +303,33 @@ static void block_solve(const cmat4 *m, const double complex r[4], double comple
   c[far[1]] = xf[1];
 }
 
+/* The far end at large lambda.  Near s = 1 only mode 0 of the near pair is
+ * left (mode 3 is e^{-lambda (cos - sin)(pi/8)} = e^{-0.54 lambda} smaller);
+ * with y = lambda (1 - s), W = e^{-q_0} (c_0 e^{rho_0 y} + a e^{rho_1 y} +
+ * b e^{rho_2 y}), and W''(1) = W'''(1) = 0 read, since rho_1 = i rho_0 and
+ * rho_2 = -rho_0,  -a + b = -c_0,  -i a - b = -c_0:  a = (1 - i) c_0,
+ * b = -i c_0, and W(1) = e^{-q_0} (2 - 2i) c_0.  The far amplitudes are kept
+ * as a, b (scaled by e^{q_0}: O(1) where the true ones underflow) and every
+ * far term is evaluated with the exponent -q_0 - q_j (s - 1) in one piece. */
+static void far_asymptotic(whirl_linear *lin)
+{
+  const double complex c0 = lin->c[0];
+  lin->far_scaled = 1;
+  lin->c[1] = CMPLX(1, -1) * c0;
+  lin->c[2] = CMPLX(0, -1) * c0;
+  /* |W(1)| = 2 sqrt2 |c_0| e^{-lambda sin(pi/8)}, rounded once (it is
+   * subnormal or zero from lambda ~ 1860) */
+  lin->w1 = c0 == 0 ? 0 : cexp(clog(CMPLX(2, -2) * c0) - lin->q[0]);
+}
+
+/* Exponent of mode j's term at s: -q_j (s - s_j), and -q_0 more for a
+ * scaled far amplitude. */
+static double complex mode_exponent(const whirl_linear *lin, int j, double s)
+{
+  const double complex x = -lin->q[j] * (s - anchor[j]);
+  return lin->far_scaled && anchor[j] == 1 ? x - lin->q[0] : x;
+}
+
 static void solve_exponential(whirl_linear *lin)
 {
   const double lam = lin->lambda;
@@ -360,6 +387,9 @@ static void solve_exponential(whirl_linear *lin)
   /* dSp = 4 lambda^3 dlambda */
   lin->da2 = da[2] / (4 * lam * lam * lam);
   lin->da3 = da[3] / (4 * lam * lam * lam);
+  if (lam >= WHIRL_LINEAR_ASYM_LAMBDA) {
+    far_asymptotic(lin);
+  }
 }
 
 static void eval_exponential(const whirl_linear *lin, double s, double complex w[4])
@@ -368,7 +398,7 @@ static void eval_exponential(const whirl_linear *lin, double s, double complex w
     w[k] = 0;
   }
   for (int j = 0; j < 4; j++) {
-    double complex t = lin->c[j] * cexp(-lin->q[j] * (s - anchor[j]));
+    double complex t = lin->c[j] * cexp(mode_exponent(lin, j, s));
     for (int k = 0; k < 4; k++) {
       w[k] += t;
       t *= -lin->q[j];
@@ -603,11 +633,37 @@ static int dominant_interval(const whirl_linear *lin, double *sa, double *sb)
   return *sb > *sa + 1.0 / lin->lambda;
 }
 
+/* The wrapping angle at lambda >= WHIRL_LINEAR_ASYM_LAMBDA, in closed form.
+ * Near s = 0 the clamped semi-infinite problem W = A e^{-q_0 s} + B e^{-q_3 s},
+ * A + B = E, q_0 A + q_3 B = -psi, i.e. A = -(psi/lambda + rho_3 E)/(rho_0 - rho_3),
+ * leaves W -> A e^{-q_0 s}.  h = W e^{q_0 s} = A + B e^{-(q_3 - q_0) s} is a
+ * spiral about A that never encloses 0 (|B| <= |A| for E > 0; B = -A for
+ * E = 0, where h starts at 0 along -A (q_3 - q_0), i.e. along psi): the
+ * phase gains arg(A/E) for E > 0 and arg(A) - arg(-A (rho_3 - rho_0)) =
+ * 3 pi/8 for E = 0.  Along the middle it turns by -Im q_0 = -lambda cos(pi/8).
+ * The far end (far_asymptotic) multiplies W by 1 + (1 - i) e^{(rho_1 - rho_0) y}
+ * - i e^{(rho_2 - rho_0) y}, which goes from 1 (y = inf) to 2 - 2i (y = 0)
+ * without winding (|.| >= 0.686 on the way): -pi/4.  Neglected: terms
+ * e^{-lambda sin(pi/8)} relative. */
+static double dtheta_asymptotic(const whirl_linear *lin)
+{
+  const double lam = lin->lambda;
+  double near_turn = 3 * M_PI / 8;
+  if (lin->ecc > 0) {
+    const double complex a = -(lin->psi / lam + rho(3) * lin->ecc) / (rho(0) - rho(3));
+    near_turn = carg(a);
+  }
+  return near_turn - lam * C8 - M_PI / 4;
+}
+
 double whirl_linear_dtheta(const whirl_linear *lin)
 {
   double sa, sb;
   if (lin->psi == 0 && lin->ecc == 0) {
     return 0;
+  }
+  if (lin->far_scaled) {
+    return dtheta_asymptotic(lin);
   }
   if (lin->series) {
     /* Sp <= 1: |W - (E + psi s)| < (E + psi s)/8 (docs/model.md), so W stays
