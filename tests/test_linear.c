@@ -243,6 +243,124 @@ TEST(extreme_sp_finite)
   CHECK(whirl_linear_solve(&lin, 1, -0.1, 0) != 0, "psi < 0 refused");
 }
 
+/* Far beyond Sp ~ 1e13 (issue 9, defect 10: dtheta was NaN from Sp ~ 1e14).
+ * Reference: the clamped semi-infinite Machin problem, W'''' = -i Sp W on
+ * s > 0, W(0) = E, W'(0) = psi, W bounded: W = A e^{-q_0 s} + B e^{-q_3 s},
+ * q_n = lambda rho_n, rho_0 = e^{3 i pi/8}, rho_3 = e^{-i pi/8} (the two roots
+ * of rho^4 = -i with Re > 0).  Then (rho_0 + rho_3 = sqrt2 e^{i pi/8},
+ * rho_0 rho_3 = rho_0^2 + rho_0 rho_3 + rho_3^2 = e^{i pi/4})
+ *   W''(0)  = -psi lambda sqrt2 e^{i pi/8} - E lambda^2 e^{i pi/4},
+ *   W'''(0) =  psi lambda^2 e^{i pi/4} + E lambda^3 sqrt2 e^{3 i pi/8},
+ * so for E = 0: Fz = (1 - r)(1 - 1/sqrt2) psi^2 Sp^(1/2),
+ * Tz = sqrt2 sin(pi/8) psi^2 Sp^(1/4), Txy = sqrt2 psi Sp^(1/4).  The free end
+ * adds terms e^{-lambda sin(pi/8)} relative (< 1e-400 here).  The end
+ * deflection is |W(1)| = |A e^{-q_0}| |G|, with G the end-layer factor of
+ * large_sp_asymptotes (|G| = 2 sqrt2), i.e. below 1e-500: zero in doubles
+ * from Sp ~ 1.4e13.  The wrapping angle: arg(A/E) (E > 0; 3 pi/8 for E = 0)
+ * from the clamp layer, -lambda cos(pi/8) along the rod, arg G from the end
+ * layer.  Tolerance: rounding of lambda cos(pi/8) and of the 2x2 solve,
+ * a few eps relative (1e-12). */
+TEST(huge_sp_asymptotes)
+{
+  const double sps[] = {1e12, 1e13, 1e14, 1e15, 1e20, 1e40, 1e100, 1e300};
+  const double eccs[] = {0, 0.04, 0.3}, psis[] = {PSI, 1.5};
+  double complex r[4];
+  for (int j = 0; j < 4; j++) {
+    r[j] = cexp(CMPLX(0, (j + 1) * M_PI / 2 - M_PI / 8));
+  }
+  const double complex g = 1 - (r[0] * r[0] / (r[1] * r[1])) * (r[2] - r[0]) / (r[2] - r[1]) -
+                           (r[0] * r[0] / (r[2] * r[2])) * (r[0] - r[1]) / (r[2] - r[1]);
+  for (unsigned i = 0; i < sizeof sps / sizeof *sps; i++) {
+    for (unsigned k = 0; k < 3; k++) {
+      for (unsigned m = 0; m < 2; m++) {
+        const double sp = sps[i], e = eccs[k], psi = psis[m], l = pow(sp, 0.25);
+        const double complex w2 = -psi * l * M_SQRT2 * cexp(CMPLX(0, M_PI / 8)) -
+                                  e * l * l * cexp(CMPLX(0, M_PI / 4));
+        const double complex w3 = psi * l * l * cexp(CMPLX(0, M_PI / 4)) +
+                                  e * l * l * l * M_SQRT2 * cexp(CMPLX(0, 3 * M_PI / 8));
+        /* A from A + B = E, q_0 A + q_3 B = -psi (Cramer) */
+        const double complex a = (-psi / l - r[3] * e) / (r[0] - r[3]);
+        const double near = e > 0 ? carg(a / e) : 3 * M_PI / 8;
+        whirl_observables o;
+        CHECK(whirl_linear_point(sp, psi, e, ratio, &o) == 0, "solve");
+        CHECK_CLOSE(o.txy, cabs(w2), 1e-12, 0);
+        CHECK_CLOSE(o.tz, e * cimag(w3) - psi * cimag(w2), 1e-12, 0);
+        CHECK_CLOSE(o.fz, (1 - ratio) * (0.5 * cabs(w2) * cabs(w2) - psi * creal(w3)), 1e-12, 0);
+        CHECK_CLOSE(o.dtheta, near - cos(M_PI / 8) * l + carg(g), 1e-12, 0);
+        /* |W(1)| = |A| |G| e^{-lambda sin(pi/8)}: 3e-170 at 1e12, 0 from 1e14 */
+        const double delta = exp(log(cabs(a) * cabs(g)) - sin(M_PI / 8) * l);
+        CHECK(delta > 1e-300 ? fabs(o.delta - delta) <= 1e-10 * delta : o.delta <= 1e-300,
+              "Sp %g E %g: delta %g, expected %g", sp, e, o.delta, delta);
+      }
+    }
+  }
+  /* the scalings the issue quotes, E = 0: Fz ~ Sp^(1/2), Tz ~ Sp^(1/4) */
+  whirl_observables a, b;
+  whirl_linear_point(1e20, PSI, 0, ratio, &a);
+  whirl_linear_point(1e24, PSI, 0, ratio, &b);
+  CHECK_CLOSE(log10(b.fz / a.fz), 2, 1e-12, 0);
+  CHECK_CLOSE(log10(b.tz / a.tz), 1, 1e-12, 0);
+  /* and dtheta ~ -cos(pi/8) Sp^(1/4) (plus the constant of the two layers) */
+  CHECK_CLOSE((b.dtheta - a.dtheta) / (pow(1e24, 0.25) - pow(1e20, 0.25)), -cos(M_PI / 8), 1e-12,
+              0);
+}
+
+/* The shape with the far amplitudes scaled (lambda >= 256): finite at every
+ * s, and the free-end conditions W''(1) = W'''(1) = 0 hold relative to the
+ * size of the terms, |W(1)| lambda^2 and lambda^3 (Sp = 1e13: W(1) ~ 1e-299,
+ * where the unscaled far amplitudes are at the edge of underflow).  The
+ * sums cancel terms of that size: 1e-12 allows a few thousand eps. */
+TEST(huge_sp_shape)
+{
+  const double sps[] = {1e10, 1e13};
+  for (unsigned i = 0; i < 2; i++) {
+    whirl_linear lin;
+    CHECK(whirl_linear_solve(&lin, sps[i], PSI, 0.04) == 0, "solve");
+    const double l = lin.lambda;
+    double complex w[4];
+    whirl_linear_eval(&lin, 1, w);
+    const double size = cabs(w[0]);
+    CHECK(size > 0 && isfinite(size), "W(1) = %g", size);
+    CHECK(cabs(w[2]) <= 1e-12 * size * l * l, "Sp %g: |W''(1)| = %g vs |W(1)| lambda^2 = %g",
+          sps[i], cabs(w[2]), size * l * l);
+    CHECK(cabs(w[3]) <= 1e-12 * size * l * l * l, "Sp %g: |W'''(1)| = %g", sps[i], cabs(w[3]));
+    CHECK_CLOSE(size, cabs(lin.w1), 1e-12, 0);
+  }
+  const double big[] = {1e14, 1e20, 1e300};
+  for (unsigned i = 0; i < 3; i++) {
+    whirl_linear lin;
+    CHECK(whirl_linear_solve(&lin, big[i], 1.5, 0.3) == 0, "solve");
+    int bad = 0;
+    for (int j = 0; j <= 1000; j++) {
+      double complex w[4];
+      whirl_linear_eval(&lin, j / 1000.0, w);
+      for (int k = 0; k < 4; k++) {
+        bad += !(isfinite(creal(w[k])) && isfinite(cimag(w[k])));
+      }
+    }
+    CHECK(bad == 0, "Sp %g: %d non-finite values along the rod", big[i], bad);
+  }
+}
+
+/* Either side of the switch to the asymptotic far end (lambda = 256) two
+ * different methods meet: the sampled winding and the closed form of the
+ * wrapping angle; the block solve's W(1) and the far-end relation. */
+TEST(asymptotic_switch_seamless)
+{
+  const double sw = pow(WHIRL_LINEAR_ASYM_LAMBDA, 4);
+  const double eccs[] = {0, 0.04};
+  for (int k = 0; k < 2; k++) {
+    whirl_linear a, b;
+    whirl_linear_solve(&a, sw * (1 - 1e-12), PSI, eccs[k]);
+    whirl_linear_solve(&b, sw, PSI, eccs[k]);
+    CHECK(!a.far_scaled && b.far_scaled, "the switch is at lambda = 256");
+    /* 1e-10: the angle is -240 rad, its rounding ~1e-13, and Sp moved by 1e-12 */
+    CHECK_CLOSE(whirl_linear_dtheta(&a), whirl_linear_dtheta(&b), 1e-10, 0);
+    /* e^{-0.54 lambda} = 1e-60 neglected: agreement to rounding, 1e-10 */
+    CHECK_CLOSE(cabs(a.w1), cabs(b.w1), 1e-10, 0);
+  }
+}
+
 /* The two representations meet at Sp = 1 without a seam. */
 TEST(series_meets_exponentials)
 {
@@ -350,6 +468,9 @@ int main(void)
   RUN(small_sp_asymptotes);
   RUN(large_sp_asymptotes);
   RUN(extreme_sp_finite);
+  RUN(huge_sp_asymptotes);
+  RUN(huge_sp_shape);
+  RUN(asymptotic_switch_seamless);
   RUN(series_meets_exponentials);
   RUN(dtz_derivative);
   RUN(folds_match_brute_force);
