@@ -11,6 +11,10 @@ typedef struct {
   int residual_evals;  /* including those of the Jacobians */
   int jacobian_evals;
   double residual;     /* final max-norm of F */
+  double omega;        /* max_i |F_i| / (eps sum_j |J_ij| |y_j|) at the last Jacobian:
+                          F in units of its rounding floor (0: no Jacobian taken) */
+  double rcond;        /* reciprocal condition (1-norm, dgbcon) of the last Jacobian
+                          as factored (equilibrated, whirl/band.h); 0: none */
 } whirl_newton_stats;
 
 typedef struct whirl_newton whirl_newton;
@@ -22,11 +26,12 @@ whirl_newton *whirl_newton_alloc(int n, int kl, int ku);
 void whirl_newton_free(whirl_newton *nw);
 
 /* Solve from the guess y (overwritten); jacobian may be NULL (difference
- * quotients).  Converged when max|F| <= ftol, or when the Newton step is no
- * larger than ytol (1 + max|y|) (then F is at its rounding floor, which
- * grows like N^4 for the rod, and the step is taken), or when the line search
- * cannot lower F any more, the step is below 1e-6 (1 + max|y|) and max|F|
- * below 1e-4 (the rounding floor; stats->residual tells what was reached).
+ * quotients).  Converged when max|F| <= ftol, or when F is at its rounding
+ * floor: |F_i| <= eps sum_j |J_ij| |y_j| in every row (what changing each
+ * unknown by one rounding unit does; for the rod ~eps N^4, above any fixed
+ * ftol beyond N ~ 400), or when the Newton step is no larger than
+ * ytol (1 + max|y|) (the step is then taken).  The line search backtracks
+ * on the 2-norm of F.
  * WHIRL_ENUMERIC (message: iterations, residual) if not within maxit. */
 int whirl_newton_solve(whirl_newton *nw, whirl_resfn f, whirl_jacfn jacobian, void *ctx,
                        double *y, double ftol, double ytol, int maxit,

@@ -2,6 +2,7 @@
  * clamp's frame (docs/model.md section 2.4). */
 #include "whirl/dynamics.h"
 
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -82,32 +83,80 @@ static int rate0_res(void *ctx, const double *z, double *r)
   return whirl_rod_rate_residual(rc->rod, rc->omega, rc->y, z, r);
 }
 
+/* The rate residual is affine in z = (xdot, lambda): R(z) = R(0) + A z.  A is
+ * taken column by column with unit steps (exact but for rounding, where
+ * difference quotients with steps sqrt(eps) carry R's rounding floor, ~eps
+ * N^4 |x|, divided by 1e-8: at N = 2000 a relative error ~1e-8 in A against
+ * cond(A) ~ N^2, and no convergence).  Then A z = -R(0), solved on the
+ * equilibrated LU, and refined while the correction still shrinks: the
+ * refinement stops where R(z) is at its rounding floor, whatever that is,
+ * instead of at a fixed residual (1e-10 used to fail at every N >= 2000 at
+ * Omega = 0, where R(0) is the straight rod's rounding, 2.5e-9 at N = 2000).
+ * Fails only if the refinement does not contract (A too ill-conditioned). */
 int whirl_dyn_consistent(whirl_rod *rod, double omega, double *y, double *yp)
 {
   const int n = whirl_rod_size(rod), bw = whirl_rod_bandwidth(rod);
-  whirl_newton *nw = whirl_newton_alloc(n, bw, bw);
-  double *z = calloc((size_t)n, sizeof *z);
-  if (nw == NULL || z == NULL) {
-    whirl_newton_free(nw);
-    free(z);
-    WHIRL_FAIL(WHIRL_ENOMEM, "dynamics: no memory for the initial rates");
+  whirl_band *a = whirl_band_alloc(n, bw, bw);
+  double *z = calloc((size_t)n, sizeof *z), *r = malloc((size_t)n * sizeof *r);
+  double *dz = malloc((size_t)n * sizeof *dz), *work = malloc(2 * (size_t)n * sizeof *work);
+  int st = WHIRL_OK;
+  if (a == NULL || z == NULL || r == NULL || dz == NULL || work == NULL) {
+    st = whirl_error_set(WHIRL_ENOMEM, "dynamics: no memory for the initial rates (N = %d)",
+                         n / whirl_rod_block(rod));
+    goto done;
   }
   rate0_ctx rc = {rod, omega, y};
-  /* linear in z: Newton converges in one step (two to confirm) */
-  int st = whirl_newton_solve(nw, rate0_res, NULL, &rc, z, 1e-10, 1e-11, 12, NULL);
-  if (st == WHIRL_OK) {
-    const int nb = whirl_rod_block(rod);
-    for (int b = 0; b < n / nb; b++) {
-      memcpy(yp + nb * b, z + nb * b, 3 * sizeof *yp);
-      yp[nb * b + 3] = 0;
-      y[nb * b + 3] = z[nb * b + 3];
-      if (nb == 5) {
-        yp[nb * b + 4] = z[nb * b + 4];
-      }
+  if (rate0_res(&rc, z, r) != 0 || whirl_band_linear_jacobian(a, rate0_res, &rc, z, r, work, 1.0) != WHIRL_OK ||
+      whirl_band_factor(a) != WHIRL_OK) {
+    st = whirl_error_set(WHIRL_ENUMERIC, "dynamics: the initial rates' system is %s at t = 0",
+                         "not finite or singular");
+    goto done;
+  }
+  double prev = HUGE_VAL, zn = 0;
+  for (int k = 0; k < 8; k++) { /* k = 0: the solve; then refinement */
+    for (int i = 0; i < n; i++) {
+      dz[i] = -r[i];
+    }
+    whirl_band_solve(a, dz);
+    double dn = 0;
+    zn = 0;
+    for (int i = 0; i < n; i++) {
+      z[i] += dz[i];
+      dn = fmax(dn, fabs(dz[i]));
+      zn = fmax(zn, fabs(z[i]));
+    }
+    if (dn <= 4 * DBL_EPSILON * zn || (k > 0 && dn > 0.5 * prev)) {
+      prev = dn;
+      break; /* converged, or stagnating at R's rounding floor */
+    }
+    prev = dn;
+    if (rate0_res(&rc, z, r) != 0) {
+      st = whirl_error_set(WHIRL_ENUMERIC, "dynamics: the initial rates are not finite");
+      goto done;
     }
   }
-  whirl_newton_free(nw);
+  if (!(prev <= 1e-6 * (1 + zn))) { /* the refinement did not contract */
+    st = whirl_error_set(WHIRL_ENUMERIC,
+                         "dynamics: the initial rates could not be solved at N = %d segments "
+                         "(last correction %.3g of %.3g): the system is too ill-conditioned",
+                         n / whirl_rod_block(rod), prev, zn);
+    goto done;
+  }
+  const int nb = whirl_rod_block(rod);
+  for (int b = 0; b < n / nb; b++) {
+    memcpy(yp + nb * b, z + nb * b, 3 * sizeof *yp);
+    yp[nb * b + 3] = 0;
+    y[nb * b + 3] = z[nb * b + 3];
+    if (nb == 5) {
+      yp[nb * b + 4] = z[nb * b + 4];
+    }
+  }
+done:
+  whirl_band_free(a);
   free(z);
+  free(r);
+  free(dz);
+  free(work);
   return st;
 }
 

@@ -9,23 +9,25 @@
 
 #include "whirl/error.h"
 
-/* The rounding floor of F: evaluated in floating point, F(y) carries errors
- * of about eps |J| |y| (its terms are of the size of the Jacobian's entries
- * times y, and cancel).  Measured on the rod (max |F| at convergence against
- * eps |J|_inf): 0.04, 0.06, 0.06 at N = 100, 200, 400 (|J| ~ N^4: the floor is
- * 1.8e-8, 4.2e-7, 6.7e-6).  When the line search cannot lower F, the iterate
- * is accepted if F is below FLOOR_FACTOR times eps |J|_inf (1 + |y|_inf)
- * (and the step below FLOOR_STEP, relative, or F below FLOOR_RES): no step
- * can do better.  A trial point whose F is itself at the floor is accepted
- * by the line search, whose decrease test is meaningless there. */
-#define FLOOR_FACTOR 1.0
-#define FLOOR_STEP 1e-6
-#define FLOOR_RES 1e-4
+/* Convergence at the rounding floor.  F evaluated at a representable y
+ * cannot be smaller than what moving each unknown by its rounding unit does:
+ * row i's floor is eps sum_j |J_ij| |y_j| (for the rod's force rows ~eps N^4
+ * |x|, from the choice of absolute positions as unknowns).  The componentwise
+ * backward error omega = max_i |F_i| / floor_i (Oettli-Prager, for the
+ * Newton model J dy = -F) is scale-free: it does not care about the units
+ * of a row or of an unknown.  Measured on the rod (steady states, psi 60,
+ * Sp 1 .. 1e5, N = 800 .. 6400): 0.34 .. 0.61 once Newton has stagnated at
+ * the floor, >= 2.8 one iteration before.  CONVERGED_OMEGA = 1: F is no
+ * larger than one rounding unit of every unknown can make it, and no step
+ * can lower it further.  A fixed ftol (1e-10) is unreachable above N ~ 400
+ * (floor 2.5e-9 at N = 2000). */
+#define CONVERGED_OMEGA 1.0
 
 struct whirl_newton {
   int n;
   whirl_band *jac;
   double *r, *rt, *yt, *dy, *work;
+  double *w; /* 1 / floor_i of the current Jacobian: the line search's weights */
 };
 
 whirl_newton *whirl_newton_alloc(int n, int kl, int ku)
@@ -41,7 +43,8 @@ whirl_newton *whirl_newton_alloc(int n, int kl, int ku)
   nw->yt = malloc((size_t)n * sizeof *nw->yt);
   nw->dy = malloc((size_t)n * sizeof *nw->dy);
   nw->work = malloc(2 * (size_t)n * sizeof *nw->work);
-  if (!nw->jac || !nw->r || !nw->rt || !nw->yt || !nw->dy || !nw->work) {
+  nw->w = malloc((size_t)n * sizeof *nw->w);
+  if (!nw->jac || !nw->r || !nw->rt || !nw->yt || !nw->dy || !nw->work || !nw->w) {
     whirl_newton_free(nw);
     return NULL;
   }
@@ -57,6 +60,7 @@ void whirl_newton_free(whirl_newton *nw)
     free(nw->yt);
     free(nw->dy);
     free(nw->work);
+    free(nw->w);
     free(nw);
   }
 }
@@ -72,19 +76,39 @@ static double norm_inf(const double *v, int n)
   return m;
 }
 
-/* max row sum of |J| (before factoring). */
-static double band_norm_inf(whirl_band *m)
+/* Weights w_i = 1/floor_i, floor_i = eps sum_j |J_ij| |y_j| (J not yet
+ * factored); returns omega = max_i |r_i| w_i. */
+static double floor_weights(whirl_band *m, const double *y, const double *r, double *w)
 {
-  double best = 0;
+  double omega = 0;
   for (int i = 0; i < m->n; i++) {
-    double row = 0;
+    double acc = 0;
     const int j0 = i - m->kl > 0 ? i - m->kl : 0, j1 = i + m->ku < m->n - 1 ? i + m->ku : m->n - 1;
     for (int j = j0; j <= j1; j++) {
-      row += fabs(*whirl_band_at(m, i, j));
+      acc += fabs(*whirl_band_at(m, i, j)) * fabs(y[j]);
     }
-    best = fmax(best, row);
+    w[i] = 1 / fmax(DBL_EPSILON * acc, DBL_MIN);
+    omega = fmax(omega, fabs(r[i]) * w[i]);
   }
-  return best;
+  return omega;
+}
+
+/* The line search's two merits.  sum v_i^2, in the rows' own units, makes
+ * the progress far from the solution (weighted by 1/floor_i alone, the
+ * constraint rows, whose floor is ~N^3 below the force rows', dominate, and
+ * the step's second-order error in them (strain ~ rotation^2) stops the line
+ * search: measured, no convergence from Sp = 1 at any N).  sum (w_i v_i)^2
+ * makes it near the floor, where the force rows no longer decrease but the
+ * constraint rows still converge quadratically (measured at N = 3200: max|F|
+ * at the floor, 0.056, omega 4e6 from the strains, and the 2-norm alone
+ * stuck). */
+static double wnorm2sq(const double *v, const double *w, int n)
+{
+  double s = 0;
+  for (int i = 0; i < n; i++) {
+    s += (w[i] * v[i]) * (w[i] * v[i]);
+  }
+  return s;
 }
 
 static double norm2sq(const double *v, int n)
@@ -94,6 +118,15 @@ static double norm2sq(const double *v, int n)
     s += v[i] * v[i];
   }
   return s;
+}
+
+static double wnorm_inf(const double *v, const double *w, int n)
+{
+  double m = 0;
+  for (int i = 0; i < n; i++) {
+    m = fmax(m, fabs(v[i]) * w[i]);
+  }
+  return m;
 }
 
 int whirl_newton_solve(whirl_newton *nw, whirl_resfn f, whirl_jacfn jacobian, void *ctx,
@@ -107,15 +140,17 @@ int whirl_newton_solve(whirl_newton *nw, whirl_resfn f, whirl_jacfn jacobian, vo
   if (st != 0) {
     WHIRL_FAIL(WHIRL_ENUMERIC, "Newton: residual not finite at the initial guess");
   }
-  double fn = norm_inf(nw->r, n), f2 = norm2sq(nw->r, n);
+  double fn = norm_inf(nw->r, n);
   while (fn > ftol) {
     if (s.iterations >= maxit) {
       if (stats) {
         *stats = s;
         stats->residual = fn;
       }
-      WHIRL_FAIL(WHIRL_ENUMERIC, "Newton: no convergence in %d iterations (max residual %.3g)",
-                 maxit, fn);
+      WHIRL_FAIL(WHIRL_ENUMERIC,
+                 "Newton: no convergence in %d iterations (max residual %.3g, %.3g times its "
+                 "rounding floor)",
+                 maxit, fn, s.omega);
     }
     if (jacobian != NULL) {
       st = jacobian(ctx, y, nw->jac) == 0 ? WHIRL_OK
@@ -128,16 +163,20 @@ int whirl_newton_solve(whirl_newton *nw, whirl_resfn f, whirl_jacfn jacobian, vo
       return st;
     }
     s.jacobian_evals++;
-    const double floor = FLOOR_FACTOR * DBL_EPSILON * band_norm_inf(nw->jac) * (1 + norm_inf(y, n));
+    s.omega = floor_weights(nw->jac, y, nw->r, nw->w);
+    if (s.omega <= CONVERGED_OMEGA) {
+      break; /* F is at its rounding floor: no step can lower it */
+    }
     if ((st = whirl_band_factor(nw->jac)) != WHIRL_OK) {
       return st;
     }
+    s.rcond = whirl_band_rcond(nw->jac);
     for (int i = 0; i < n; i++) {
       nw->dy[i] = -nw->r[i];
     }
     whirl_band_solve(nw->jac, nw->dy);
     const double full = norm_inf(nw->dy, n);
-    if (full <= ytol * (1 + norm_inf(y, n))) { /* at the rounding floor of F */
+    if (full <= ytol * (1 + norm_inf(y, n))) { /* the step is below the tolerance */
       for (int i = 0; i < n; i++) {
         y[i] += nw->dy[i];
       }
@@ -146,6 +185,10 @@ int whirl_newton_solve(whirl_newton *nw, whirl_resfn f, whirl_jacfn jacobian, vo
       s.residual_evals++;
       break;
     }
+    /* backtracking: a trial point passes if it lowers the 2-norm of F, or
+     * the 2-norm in units of the rows' floors without raising max|F| more
+     * than twofold, or is at the floor */
+    const double f2 = norm2sq(nw->r, n), w2 = wnorm2sq(nw->r, nw->w, n);
     double alpha = 1;
     int accepted = 0;
     for (int ls = 0; ls < 12 && !accepted; ls++, alpha *= 0.5) {
@@ -154,25 +197,27 @@ int whirl_newton_solve(whirl_newton *nw, whirl_resfn f, whirl_jacfn jacobian, vo
       }
       st = f(ctx, nw->yt, nw->rt);
       s.residual_evals++;
-      const double ft2 = st == 0 ? norm2sq(nw->rt, n) : HUGE_VAL;
-      accepted = ft2 <= (1 - 1e-4 * alpha) * f2 || (ft2 <= f2 && norm_inf(nw->rt, n) < fn) ||
-                 (st == 0 && norm_inf(nw->rt, n) <= floor);
+      if (st != 0) {
+        continue;
+      }
+      const double ft2 = norm2sq(nw->rt, n), wt2 = wnorm2sq(nw->rt, nw->w, n);
+      accepted = ft2 <= (1 - 1e-4 * alpha) * f2 ||
+                 (wt2 <= (1 - 1e-4 * alpha) * w2 && norm_inf(nw->rt, n) <= 2 * fn) ||
+                 wnorm_inf(nw->rt, nw->w, n) <= CONVERGED_OMEGA;
     }
     s.iterations++;
-    if (!accepted && (fn <= floor || (full <= FLOOR_STEP * (1 + norm_inf(y, n)) && fn <= FLOOR_RES))) {
-      break; /* F cannot decrease further: its rounding floor is reached */
-    }
     if (!accepted) {
       if (stats) {
         *stats = s;
         stats->residual = fn;
       }
-      WHIRL_FAIL(WHIRL_ENUMERIC, "Newton: line search failed (max residual %.3g)", fn);
+      WHIRL_FAIL(WHIRL_ENUMERIC,
+                 "Newton: line search failed (max residual %.3g, %.3g times its rounding floor)",
+                 fn, s.omega);
     }
     memcpy(y, nw->yt, (size_t)n * sizeof *y);
     memcpy(nw->r, nw->rt, (size_t)n * sizeof *nw->r);
     fn = norm_inf(nw->r, n);
-    f2 = norm2sq(nw->r, n);
   }
   if (stats) {
     *stats = s;
