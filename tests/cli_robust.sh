@@ -116,7 +116,7 @@ expect "resume of a file that is not a run" 2 $BIN run --resume scenes/default.i
 expect "a billion frames refused" 2 $BIN run scenes/rod-sp10.ini -o "$TMPD/big.h5" --set output.interval=1e-6
 grep_err "estimates memory and disk" 'needs about .* GiB of memory and writes about .* GiB; refused .*--force'
 [ ! -e "$TMPD/big.h5" ] && [ ! -e "$TMPD/big.h5.lock" ] && ok "nothing written" || bad "nothing written" "$(ls "$TMPD")"
-expect "a hundred thousand frames of 9000 nodes refused" 2 $BIN run scenes/rod-sp10.ini -o "$TMPD/big2.h5" --set rod.segments=9000 --set output.interval=0.01
+expect "two hundred thousand frames of 5000 nodes refused" 2 $BIN run scenes/rod-sp10.ini -o "$TMPD/big2.h5" --set rod.segments=5000 --set output.interval=0.005
 grep_err "with the estimate" 'needs about .* GiB of memory'
 expect "a million segments: beyond double precision" 2 $BIN run scenes/rod-sp10.ini --no-output --set rod.segments=1000000
 grep_err "names the key" '^--set:1: rod.segments: N = 1000000 is beyond double precision'

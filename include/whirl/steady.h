@@ -3,7 +3,9 @@
  * In the frame that turns with the clamp a steady rotation is a fixed
  * point: F(y, 0; Omega = Sp) = 0 with the rod's residual (whirl/rod.h),
  * solved by Newton's method (whirl/newton.h).  A sweep walks Sp upward from
- * one solution to the next and subdivides a step whose Newton solve fails. */
+ * one solution to the next, each Newton solve started from the tangent
+ * predictor y + h dy/d ln Sp (one extra solve with the last factors), and
+ * subdivides a step whose Newton solve fails. */
 #ifndef WHIRL_STEADY_H
 #define WHIRL_STEADY_H
 
@@ -38,7 +40,10 @@ int whirl_steady_pinned(whirl_steady *st, double sp, const double m[3]);
 /* Observables of the current state. */
 void whirl_steady_observables(whirl_steady *st, whirl_observables *obs);
 
-/* Accumulated Newton statistics. */
+/* Accumulated Newton statistics (omega and rcond: of the last solve). */
 whirl_newton_stats whirl_steady_stats(const whirl_steady *st);
+
+/* The statistics of the last Newton solve alone. */
+whirl_newton_stats whirl_steady_last(const whirl_steady *st);
 
 #endif

@@ -3,6 +3,7 @@
  * Loads and validates the scene (every error before any file is created),
  * runs it, prints the steady state's observables as TSV on stdout and a
  * key=value log on stderr, and writes the HDF5 file of docs/output.md. */
+#include <float.h>
 #include <math.h>
 #include <signal.h>
 #include <stdio.h>
@@ -50,9 +51,12 @@ static void catch_signals(void)
 #define LIMIT_MEMORY (8.0 * 1024 * 1024 * 1024)
 #define LIMIT_DISK (16.0 * 1024 * 1024 * 1024)
 
-/* The rod's Jacobian has condition ~N^4 (bending, 1/ds^4): beyond 1e4
- * segments that is 1e16, the end of double precision. */
-#define MAX_SEGMENTS 10000
+/* The rod's residual has a rounding floor ~eps N^4 (absolute positions as
+ * unknowns; 0.3 at N = 6000).  Measured (scenes/rod-sp1000.ini, t_end 1 ..
+ * 40 s): the consistent start and IDA work at N = 2000 .. 5800; IDA's
+ * Newton iteration fails at t = 0 at N = 6000 and 10000 (not at 7000 ..
+ * 9000: a matter of rounding), so runs stop at 5000. */
+#define MAX_SEGMENTS 5000
 
 /* A bar with the simulated time and the ETA on a terminal, key=value
  * lines at every tenth otherwise. */
@@ -234,10 +238,11 @@ int whirl_cmd_run(int argc, char **argv)
   if (sc.model == WHIRL_MODEL_ROD && sc.segments > MAX_SEGMENTS) {
     const whirl_scene_key *k = whirl_scene_find(&sc, "rod.segments");
     fprintf(stderr,
-            "%s:%d: rod.segments: N = %d is beyond double precision: the bending stiffness "
-            "has condition ~N^4 = %.2g (at most %d segments)\n",
+            "%s:%d: rod.segments: N = %d is beyond double precision for a run: the residual's "
+            "rounding floor (~eps N^4 = %.2g) stalls the integrator's Newton iteration at "
+            "t = 0 (measured: from 6000 segments; at most %d)\n",
             k ? k->origin : sc.source, k ? k->line : 0, sc.segments,
-            pow((double)sc.segments, 4), MAX_SEGMENTS);
+            DBL_EPSILON * pow((double)sc.segments, 4), MAX_SEGMENTS);
     return 2;
   }
   double mem, disk;

@@ -15,7 +15,9 @@ struct whirl_steady {
   int n;
   double sp;      /* Sp of the current state, 0 before the first solve */
   double *y, *yp, *trial;
-  whirl_newton_stats total;
+  double *tan;    /* dy/d ln Sp at the current state (tangent predictor) */
+  int tan_ok;     /* tan belongs to the current state */
+  whirl_newton_stats total, last;
 };
 
 /* Residual tolerance (forces per length in units of kappa/L^3, and strains)
@@ -23,6 +25,7 @@ struct whirl_steady {
  * error far below the discretisation error and the 1e-6 of the tests. */
 #define STEADY_FTOL 1e-10
 #define STEADY_YTOL 1e-11
+#define STEADY_MAXIT 30
 
 typedef struct {
   whirl_steady *st;
@@ -55,8 +58,9 @@ whirl_steady *whirl_steady_alloc(const whirl_rod_params *p)
     st->y = malloc((size_t)st->n * sizeof *st->y);
     st->yp = calloc((size_t)st->n, sizeof *st->yp);
     st->trial = malloc((size_t)st->n * sizeof *st->trial);
+    st->tan = malloc((size_t)st->n * sizeof *st->tan);
   }
-  if (!st->rod || !st->nw || !st->y || !st->yp || !st->trial) {
+  if (!st->rod || !st->nw || !st->y || !st->yp || !st->trial || !st->tan) {
     whirl_steady_free(st);
     return NULL;
   }
@@ -72,6 +76,7 @@ void whirl_steady_free(whirl_steady *st)
     free(st->y);
     free(st->yp);
     free(st->trial);
+    free(st->tan);
     free(st);
   }
 }
@@ -80,40 +85,63 @@ whirl_rod *whirl_steady_rod(whirl_steady *st) { return st->rod; }
 double *whirl_steady_state(whirl_steady *st) { return st->y; }
 double whirl_steady_sp(const whirl_steady *st) { return st->sp; }
 whirl_newton_stats whirl_steady_stats(const whirl_steady *st) { return st->total; }
+whirl_newton_stats whirl_steady_last(const whirl_steady *st) { return st->last; }
 
-/* One Newton solve at sp from the current state; the state moves on success. */
-static int solve_at(whirl_steady *st, double sp)
+/* The tangent dy/d ln Omega = -J^{-1} Omega dF/dOmega at the state just
+ * solved at omega, with the Newton Jacobian's factors (of the last iterate:
+ * a predictor needs no more).  F is affine in Omega, so Omega dF/dOmega =
+ * F(y, omega) - F(y, 0); trial is the work vector. */
+static void tangent(whirl_steady *st, double omega)
+{
+  double *r0 = st->trial;
+  st->tan_ok = 0;
+  if (whirl_rod_residual(st->rod, omega, st->y, st->yp, st->tan) != 0 ||
+      whirl_rod_residual(st->rod, 0, st->y, st->yp, r0) != 0) {
+    return;
+  }
+  for (int i = 0; i < st->n; i++) {
+    st->tan[i] = r0[i] - st->tan[i];
+  }
+  st->tan_ok = whirl_band_solve(whirl_newton_jacobian(st->nw), st->tan) == WHIRL_OK;
+}
+
+/* One Newton solve at sp from the current state, predicted along the
+ * tangent when there is one (pred = 1); the state moves on success. */
+static int solve_at(whirl_steady *st, double sp, int pred)
 {
   steady_ctx c = {st, sp};
-  whirl_newton_stats s;
-  memcpy(st->trial, st->y, (size_t)st->n * sizeof *st->y);
+  whirl_newton_stats s = {0};
+  const double h = st->sp > 0 ? log(sp / st->sp) : 0;
+  for (int i = 0; i < st->n; i++) {
+    st->trial[i] = st->y[i] + (pred && st->tan_ok ? h * st->tan[i] : 0);
+  }
   int rc = whirl_newton_solve(st->nw, steady_residual, steady_jacobian, &c, st->trial, STEADY_FTOL, STEADY_YTOL,
-                              30, &s);
+                              STEADY_MAXIT, &s);
   st->total.iterations += s.iterations;
   st->total.residual_evals += s.residual_evals;
   st->total.jacobian_evals += s.jacobian_evals;
   st->total.residual = s.residual;
+  st->total.omega = s.omega;
+  st->total.rcond = s.rcond;
+  st->last = s;
   if (rc == WHIRL_OK) {
     memcpy(st->y, st->trial, (size_t)st->n * sizeof *st->y);
     st->sp = sp;
+    if (pred && s.jacobian_evals > 0) {
+      tangent(st, sp);
+    } else {
+      st->tan_ok = 0;
+    }
   }
   return rc;
 }
 
-/* Above N ~ 1000 the residual's rounding floor (~eps N^4 of the bending
- * forces: 1.7e-3 at N = 800, 2.7e-2 at 1600, measured as eps |J|_inf) leaves
- * Newton no room: say so rather than suggest more segments. */
-static const char *too_fine(const whirl_steady *st)
-{
-  const double n = (double)st->n / whirl_rod_block(st->rod);
-  return n > 1000 ? "; with more than about 1000 segments the residual's rounding floor (eps N^4) "
-                    "is too high for Newton: use fewer --segments"
-                  : "";
-}
-
+/* Newton converges at the residual's rounding floor (whirl/newton.h), so
+ * the number of segments is not what fails; the advice is the Sp steps. */
 static const char *advice(const whirl_steady *st)
 {
-  return *too_fine(st) ? too_fine(st) + 2 : "more --segments or smaller Sp steps may help";
+  (void)st;
+  return "smaller Sp steps (more points in --sp) may help";
 }
 
 int whirl_steady_goto(whirl_steady *st, double sp)
@@ -123,11 +151,11 @@ int whirl_steady_goto(whirl_steady *st, double sp)
   }
   if (st->sp == 0) { /* from the straight rod, at a small Sp first */
     const double s0 = fmin(sp, 1.0);
-    if (solve_at(st, s0) != WHIRL_OK) {
+    if (solve_at(st, s0, 1) != WHIRL_OK) {
       char why[512];
       snprintf(why, sizeof why, "%s", whirl_error_message());
-      WHIRL_FAIL(WHIRL_ENUMERIC, "steady: no solution from the straight rod at Sp = %g: %s%s", s0,
-                 why, too_fine(st));
+      WHIRL_FAIL(WHIRL_ENUMERIC, "steady: no solution from the straight rod at Sp = %g: %s", s0,
+                 why);
     }
   }
   double step = log(sp / st->sp), done = 0;
@@ -140,7 +168,7 @@ int whirl_steady_goto(whirl_steady *st, double sp)
     const double left = log(sp) - log(st->sp);
     const double h = fabs(step) < fabs(left) ? step : left;
     const double target = fabs(h) == fabs(left) ? sp : st->sp * exp(h);
-    if (solve_at(st, target) == WHIRL_OK) {
+    if (solve_at(st, target, 1) == WHIRL_OK) {
       done += fabs(h);
       step = h * 1.5; /* grow back after a success */
       continue;
@@ -182,6 +210,7 @@ int whirl_steady_pinned(whirl_steady *st, double sp, const double m[3])
     x[3] = 0;
   }
   st->sp = sp;
+  st->tan_ok = 0;
   /* the couple from 0 to m in fractions a: Newton from the last state,
    * the step quartered when a solve fails and grown by 1.5 after success */
   double a = 0, h = 1;
@@ -189,7 +218,7 @@ int whirl_steady_pinned(whirl_steady *st, double sp, const double m[3])
     const double next = fmin(1.0, a + h);
     const double mk[3] = {next * m[0], next * m[1], next * m[2]};
     whirl_rod_set_pin(st->rod, mk);
-    if (solve_at(st, sp) == WHIRL_OK) {
+    if (solve_at(st, sp, 0) == WHIRL_OK) {
       a = next;
       h *= 1.5;
       continue;

@@ -164,13 +164,13 @@ int whirl_newton_solve(whirl_newton *nw, whirl_resfn f, whirl_jacfn jacobian, vo
     }
     s.jacobian_evals++;
     s.omega = floor_weights(nw->jac, y, nw->r, nw->w);
+    if ((st = whirl_band_factor(nw->jac)) != WHIRL_OK) { /* factored either way: */
+      return st;                                         /* whirl_newton_jacobian */
+    }
+    s.rcond = whirl_band_rcond(nw->jac);
     if (s.omega <= CONVERGED_OMEGA) {
       break; /* F is at its rounding floor: no step can lower it */
     }
-    if ((st = whirl_band_factor(nw->jac)) != WHIRL_OK) {
-      return st;
-    }
-    s.rcond = whirl_band_rcond(nw->jac);
     for (int i = 0; i < n; i++) {
       nw->dy[i] = -nw->r[i];
     }
