@@ -37,6 +37,7 @@ whirl_api_problem whirl_api_problem_default(void)
 
 int whirl_api_check(const whirl_api_problem *pb)
 {
+  whirl_error_clear(); /* an entry point: its message is its own */
   if (pb == NULL) {
     WHIRL_FAIL(WHIRL_EINVAL, "problem: NULL");
   }
@@ -115,6 +116,7 @@ static int rod_of(const whirl_api_problem *pb, whirl_rod_params *rp)
 
 int whirl_api_linear(const whirl_api_problem *pb, const double *sp, int n, double *rows)
 {
+  whirl_error_clear(); /* an entry point: its message is its own */
   int st;
   if ((st = whirl_api_check(pb)) != WHIRL_OK || (st = check_rows(sp, n, rows)) != WHIRL_OK) {
     return st;
@@ -141,6 +143,7 @@ static int check_interval(double sp_min, double sp_max)
 int whirl_api_linear_folds(const whirl_api_problem *pb, double sp_min, double sp_max,
                            double *rows, int cap, int *n)
 {
+  whirl_error_clear(); /* an entry point: its message is its own */
   int st;
   if ((st = whirl_api_check(pb)) != WHIRL_OK || (st = check_interval(sp_min, sp_max))) {
     return st;
@@ -164,6 +167,7 @@ int whirl_api_linear_folds(const whirl_api_problem *pb, double sp_min, double sp
 
 int whirl_api_linear_cusp(const whirl_api_problem *pb, double *ecc_c, double *sp_c)
 {
+  whirl_error_clear(); /* an entry point: its message is its own */
   int st;
   if ((st = whirl_api_check(pb)) != WHIRL_OK) {
     return st;
@@ -177,6 +181,7 @@ int whirl_api_linear_cusp(const whirl_api_problem *pb, double *ecc_c, double *sp
 int whirl_api_steady(const whirl_api_problem *pb, const double *sp, int n, double *rows,
                      int *newton_iterations)
 {
+  whirl_error_clear(); /* an entry point: its message is its own */
   whirl_rod_params rp;
   int st;
   if ((st = whirl_api_check(pb)) != WHIRL_OK || (st = rod_of(pb, &rp)) != WHIRL_OK ||
@@ -238,6 +243,7 @@ static int pinned_state(whirl_steady *sd, const whirl_api_problem *pb, double sp
 int whirl_api_steady_pinned(const whirl_api_problem *pb, const double *sp, const double *txy,
                             int n, double *rows)
 {
+  whirl_error_clear(); /* an entry point: its message is its own */
   whirl_rod_params rp;
   int st;
   if ((st = whirl_api_check(pb)) != WHIRL_OK || (st = rod_of(pb, &rp)) != WHIRL_OK ||
@@ -346,6 +352,7 @@ static int linear_branch(const whirl_api_problem *pb, double sp0, double sp1, br
 int whirl_api_continuation(const whirl_api_problem *pb, double sp0, double sp1, int linear,
                            int folds_only, double **rows, int *n)
 {
+  whirl_error_clear(); /* an entry point: its message is its own */
   whirl_rod_params rp;
   int st;
   if (rows == NULL || n == NULL) {
@@ -398,6 +405,7 @@ static int load_scene(whirl_scene *sc, const char *path, const char *const *sets
 int whirl_api_run(const char *scene, const char *out, const char *const *sets, int nsets,
                   int force, const char *command, double *row)
 {
+  whirl_error_clear(); /* an entry point: its message is its own */
   if (scene == NULL || row == NULL || nsets < 0 || (nsets > 0 && sets == NULL)) {
     WHIRL_FAIL(WHIRL_EINVAL, "run: needs a scene file and room for the result");
   }
