@@ -8,6 +8,9 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <sys/sysmacros.h>
+#include <sys/types.h>
 #include <unistd.h>
 
 #include "check.h"
@@ -443,8 +446,8 @@ TEST(err_bad_number)
                "%s:2: rod.radius: not a number (got 'abc')", f);
   CHECK_MSG_IS(load(&sc, "num.ini", "[rod]\nlength = 0.05 m\n"),
                "%s:2: rod.length: not a number (got '0.05 m')", f);
-  CHECK_MSG_IS(load(&sc, "num.ini", "[rod]\nlength =\n"), "%s:2: rod.length: not a number (got '')",
-               f);
+  CHECK_MSG_IS(load(&sc, "num.ini", "[rod]\nlength =\n"),
+               "%s:2: rod.length: empty value (leave the key out for its default)", f);
 }
 
 TEST(err_not_finite)
@@ -591,7 +594,8 @@ TEST(err_read_error)
 {
   whirl_scene sc;
   whirl_scene_init(&sc);
-  CHECK_MSG_CODE(WHIRL_EIO, whirl_scene_load(&sc, dir), "%s:0: read error: ", dir);
+  /* a directory is refused before reading (it was a read error, exit 1) */
+  CHECK_MSG_CODE(WHIRL_EINVAL, whirl_scene_load(&sc, dir), "%s: not a regular file", dir);
 }
 
 TEST(err_malformed_set)
@@ -661,11 +665,25 @@ TEST(err_two_speeds)
                "(drive.rpm also given at %s:7)",
                f, f);
   CHECK_OK(load(&sc, "speeds.ini", MIN_SCENE));
+  /* an override of the rate replaces the scene's rate key (issue 12): the
+   * file's rpm is forgotten, Sp is the one given */
   CHECK_OK(whirl_scene_set(&sc, "drive.sp=3.3", "--set", 1));
-  CHECK_MSG_IS(whirl_scene_finish(&sc),
-               "--set:1: drive.sp: give only one of drive.rpm, drive.omega, drive.sp "
+  CHECK_OK(whirl_scene_finish(&sc));
+  CHECK(whirl_scene_find(&sc, "drive.rpm") == NULL, "drive.rpm still recorded");
+  CHECK_CLOSE(sc.phys.sp, 3.3, 1e-15, 0); /* omega tau = 3.3: rounding of (3.3 / tau) tau */
+  /* and the other way: rpm over a file's sp (sp would win in derive) */
+  CHECK_OK(load(&sc, "speeds2.ini",
+                "[rod]\nlength = 0.0437\nradius = 3.17e-4\n[fluid]\nviscosity = 2.391\n"
+                "[drive]\nsp = 100\n"));
+  CHECK_OK(whirl_scene_set(&sc, "drive.rpm=10", "--set", 1));
+  CHECK_OK(whirl_scene_finish(&sc));
+  CHECK(whirl_scene_find(&sc, "drive.sp") == NULL, "drive.sp still recorded");
+  CHECK_CLOSE(sc.phys.omega, 10 * 2 * M_PI / 60, 0, 0); /* 10 rpm exactly as given */
+  /* two rates in one file stay an error */
+  CHECK_MSG_IS(load_min_plus(&sc, "speeds.ini", "\nsp = 0.77\n"),
+               "%s:9: drive.sp: give only one of drive.rpm, drive.omega, drive.sp "
                "(drive.rpm also given at %s:7)",
-               f);
+               f, f);
 }
 
 TEST(err_torque_modes)
@@ -792,11 +810,12 @@ TEST(err_derive_culprits)
 {
   whirl_scene sc;
   const char *f = path_of("culprit.ini");
-  /* eta_perp underflows: blame the viscosity */
+  /* a subnormal viscosity (that made eta_perp underflow to 0) is refused as
+   * it is read: numbers below the smallest normal double are not taken */
   CHECK_MSG(load_finish(&sc, "culprit.ini",
                         "[rod]\nlength = 1e100\nradius = 1e-100\nkappa = 1e-3\n[fluid]\n"
                         "viscosity = 5e-324\n[drive]\nrpm = 7.31\n"),
-            "%s:6: fluid.viscosity: eta_perp = 0 is not finite and positive", f);
+            "%s:6: fluid.viscosity: underflows", f);
   /* C = kappa / (1 + nu) overflows: blame the Poisson ratio */
   CHECK_MSG(load_finish(&sc, "culprit.ini",
                         "[rod]\nlength = 0.0437\nradius = 3.17e-4\nkappa = 1e300\n"
@@ -820,6 +839,185 @@ TEST(err_override_too_long)
   whirl_scene_init(&sc);
   CHECK_MSG_IS(whirl_scene_set(&sc, set, "--set", 9),
                "--set:9: override longer than 511 characters");
+}
+
+/* ---- strictness (issue 9, defect 12) ------------------------------------ */
+
+/* Each of these was accepted: every form of a number that is not a plain
+ * decimal is refused, with its line and key. */
+TEST(err_number_forms)
+{
+  static const char *const bad[][2] = {
+      {"0x10", "not a plain decimal number (hexadecimal is not taken)"},
+      {"0X1p-4", "not a plain decimal number (hexadecimal is not taken)"},
+      {"-0x.8", "not a plain decimal number (hexadecimal is not taken)"},
+      {"inf", "not a finite number"},
+      {"+INF", "not a finite number"},
+      {"nan", "not a finite number"},
+      {"NaN(123)", "not a finite number"},
+      {"infinity", "not a finite number"},
+      {"1e999", "not a finite number"},
+      {"1e-320", "underflows (nonzero but smaller in magnitude than 2.2e-308, the smallest normal "
+                 "double)"},
+      {"0.05abc", "not a number"},
+      {"0.05 0.06", "not a number"},
+      {"1e", "not a number"},
+      {".", "not a number"},
+      {"+", "not a number"},
+      {"e5", "not a number"},
+      {"--1", "not a number"},
+      {"1,5", "not a number"},
+  };
+  whirl_scene sc;
+  const char *f = path_of("forms.ini");
+  char text[128];
+  for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+    snprintf(text, sizeof text, "[rod]\nlength = %s\n", bad[i][0]);
+    CHECK_MSG_IS(load(&sc, "forms.ini", text), "%s:2: rod.length: %s (got '%s')", f, bad[i][1],
+                 bad[i][0]);
+  }
+  /* plain decimals in every spelling are taken, exactly as strtod reads them */
+  static const char *const good[] = {"0.05", "5e-2", "5E-2", ".05", "+0.05", "0.5e-1", "5.e-2"};
+  for (size_t i = 0; i < sizeof good / sizeof good[0]; i++) {
+    snprintf(text, sizeof text, "[rod]\nlength = %s\n", good[i]);
+    CHECK_OK(load(&sc, "forms.ini", text));
+    CHECK_CLOSE(sc.phys.length, 0.05, 0, 0); /* the same double for every spelling */
+  }
+  /* integers: decimal digits only */
+  CHECK_MSG_IS(load(&sc, "forms.ini", "[rod]\nsegments = 0x10\n"),
+               "%s:2: rod.segments: not an integer (got '0x10')", f);
+  CHECK_MSG_IS(load(&sc, "forms.ini", "[rod]\nsegments = +\n"),
+               "%s:2: rod.segments: not an integer (got '+')", f);
+  /* the same for --set */
+  whirl_scene_init(&sc);
+  CHECK_MSG_IS(whirl_scene_set(&sc, "rod.length=0x10", "--set", 2),
+               "--set:2: rod.length: not a plain decimal number (hexadecimal is not taken) (got "
+               "'0x10')");
+  CHECK_MSG_IS(whirl_scene_set(&sc, "numerics.rtol=", "--set", 3),
+               "--set:3: numerics.rtol: empty value (leave the key out for its default)");
+  /* the public parser the command line shares */
+  double x = 0;
+  CHECK(whirl_scene_number(" 2.5 ", &x) == NULL && x == 2.5, "' 2.5 ' -> %g", x);
+  CHECK(whirl_scene_number("", &x) != NULL, "empty taken");
+  CHECK(whirl_scene_number("0x1", &x) != NULL, "hex taken");
+}
+
+/* Bytes that are not text, a second byte order mark, text after a header,
+ * empty values and loose schedules: all were accepted. */
+TEST(err_lenient_layout)
+{
+  whirl_scene sc;
+  char f[128];
+  snprintf(f, sizeof f, "%s", path_of("lay.ini"));
+  /* a NUL byte: what followed it was silently dropped (file and memory) */
+  static const char nul[] = "[rod]\nlength = 0.05\0 junk\n";
+  whirl_scene_init(&sc);
+  CHECK_MSG_IS(whirl_scene_load_text(&sc, "mem", nul, sizeof nul - 1),
+               "mem:2: NUL byte at column 14 (a scene is text; what follows it would be ignored)");
+  put("nul.ini", ""); /* registers it for cleanup; its bytes follow */
+  FILE *fp = fopen(path_of("nul.ini"), "wb");
+  CHECK(fp != NULL && fwrite(nul, 1, sizeof nul - 1, fp) == sizeof nul - 1 && fclose(fp) == 0,
+        "cannot write nul.ini");
+  whirl_scene_init(&sc);
+  CHECK_MSG_IS(whirl_scene_load(&sc, path_of("nul.ini")),
+               "%s:2: NUL byte at column 14 (a scene is text; what follows it would be ignored)",
+               path_of("nul.ini"));
+  CHECK_MSG_IS(load(&sc, "lay.ini", "[rod]\nlength = 0.05\x01\n"),
+               "%s:2: control character 0x01 at column 14 (a scene is text)", f);
+  CHECK_MSG_IS(load(&sc, "lay.ini", "[rod]\nlength = 0.05\rradius = 1\n"),
+               "%s:2: control character 0x0d at column 14 (a scene is text)", f);
+  /* one byte order mark at the start, no more */
+  CHECK_MSG_IS(load(&sc, "lay.ini", "\xEF\xBB\xBF\xEF\xBB\xBF[rod]\nlength = 0.05\n"),
+               "%s:1: byte order mark not at the start of the file", f);
+  CHECK_MSG_IS(load(&sc, "lay.ini", "[rod]\n\xEF\xBB\xBFlength = 0.05\n"),
+               "%s:2: byte order mark not at the start of the file", f);
+  /* a header is alone on its line (or with a comment) */
+  CHECK_MSG_IS(load(&sc, "lay.ini", "[rod]\nlength = 0.05\n[fluid] junk\n"),
+               "%s:3: [fluid]: text after the section header ('junk')", f);
+  CHECK_MSG_IS(load(&sc, "lay.ini", "[fluid]viscosity = 1\n"),
+               "%s:1: [fluid]: text after the section header ('viscosity = 1')", f);
+  CHECK_OK(load(&sc, "lay.ini", "[fluid] ; c\n[rod] # c\n"));
+  /* empty values */
+  CHECK_MSG_IS(load(&sc, "lay.ini", "[drive]\nschedule =\n"),
+               "%s:2: drive.schedule: empty value (leave the key out for its default)", f);
+  CHECK_MSG_IS(load(&sc, "lay.ini", "[output]\nfile = ; no name\n"),
+               "%s:2: output.file: empty value (leave the key out for its default)", f);
+  /* schedules: one ',' between points, plain decimals */
+  static const char *const sched[][2] = {
+      {"0:0, 10:1,", "a ',' with no point after it (expected TIME:FRACTION)"},
+      {", 0:0, 10:1", "no point before ',' (expected TIME:FRACTION)"},
+      {"0:0,, 10:1", "a ',' with no point after it (expected TIME:FRACTION)"},
+      {"0:0, 0x10:1", "expected TIME:FRACTION pairs (at '0x10:1')"},
+      {"0:0, 10:inf", "expected TIME:FRACTION pairs (at '10:inf': FRACTION not a finite number)"},
+      {"0:0, 10:1 20:2", "expected ',' between points (at '20:2')"},
+      {"0:0, 10:1x", "expected ',' between points (at 'x')"},
+  };
+  char text[256];
+  for (size_t i = 0; i < sizeof sched / sizeof sched[0]; i++) {
+    snprintf(text, sizeof text, MIN_SCENE "schedule = %s\n", sched[i][0]);
+    CHECK_MSG_IS(load_finish(&sc, "lay.ini", text), "%s:8: drive.schedule: %s", f, sched[i][1]);
+  }
+  CHECK_OK(load_finish(&sc, "lay.ini", MIN_SCENE "schedule = 0:0 , 10: 1 ,20:0.5\n"));
+  CHECK(sc.nsched == 3 && sc.sched_t[1] == 10 && sc.sched_f[2] == 0.5, "schedule %d points",
+        sc.nsched);
+}
+
+/* Times below the rounding of the solver's clock (units of tau). */
+TEST(err_times_below_rounding)
+{
+  whirl_scene sc;
+  const char *f = path_of("times.ini");
+  CHECK_OK(load_finish(&sc, "times.ini", MIN_SCENE));
+  const double tau = sc.phys.tau;
+  CHECK_MSG(load_finish(&sc, "times.ini", MIN_SCENE "[numerics]\nt_end = 1e-300\n"),
+            "%s:9: numerics.t_end: 1e-300 s is shorter than the rounding unit of the solver's "
+            "clock, DBL_EPSILON tau",
+            f);
+  /* the bound itself is taken: t_end = 2.3e-16 tau > DBL_EPSILON tau = 2.22e-16 tau */
+  char text[256];
+  snprintf(text, sizeof text, MIN_SCENE "[numerics]\nt_end = %.17g\n", 2.3e-16 * tau);
+  CHECK_OK(load_finish(&sc, "times.ini", text));
+  snprintf(text, sizeof text, MIN_SCENE "[numerics]\nt_end = %.17g\n", 2.1e-16 * tau);
+  CHECK_MSG(load_finish(&sc, "times.ini", text), "%s:9: numerics.t_end: ", f);
+  CHECK_MSG(load_finish(&sc, "times.ini",
+                        MIN_SCENE "[numerics]\nt_end = 100\n[output]\ninterval = 1e-20\n"),
+            "%s:11: output.interval: 1e-20 s is below the rounding unit of the frame times", f);
+}
+
+/* Scenes that are not regular files, or too large, are refused before a
+ * byte is read: a FIFO blocked the program, /dev/zero made it spin. */
+TEST(err_not_regular)
+{
+  whirl_scene sc;
+  const char *fifo = put("fifo.ini", "");
+  unlink(fifo);
+  CHECK(mkfifo(fifo, 0600) == 0, "mkfifo %s", fifo);
+  whirl_scene_init(&sc);
+  CHECK_MSG_CODE(WHIRL_EINVAL, whirl_scene_load(&sc, fifo), "%s: not a regular file", fifo);
+  /* a character device of our own (1,5 = what /dev/zero is), made only as root */
+  const char *dev = put("dev.ini", "");
+  unlink(dev);
+  if (mknod(dev, S_IFCHR | 0600, makedev(1, 5)) == 0) {
+    CHECK_MSG_CODE(WHIRL_EINVAL, whirl_scene_load(&sc, dev), "%s: not a regular file", dev);
+  } else {
+    printf("  (not root: no device node test)\n");
+  }
+  /* the cap: 1 MiB is taken, one byte more is not */
+  char *big = malloc(WHIRL_SCENE_MAX_BYTES + 2);
+  CHECK(big != NULL, "no memory");
+  if (big != NULL) {
+    memset(big, ' ', WHIRL_SCENE_MAX_BYTES + 1);
+    for (size_t i = 100; i < WHIRL_SCENE_MAX_BYTES; i += 100) {
+      big[i] = '\n';
+    }
+    big[WHIRL_SCENE_MAX_BYTES] = '\0';
+    CHECK_OK(load(&sc, "big.ini", big));
+    big[WHIRL_SCENE_MAX_BYTES] = '\n';
+    big[WHIRL_SCENE_MAX_BYTES + 1] = '\0';
+    CHECK_MSG_CODE(WHIRL_EINVAL, load(&sc, "big.ini", big), "%s: larger than 1 MiB",
+                   path_of("big.ini"));
+    free(big);
+  }
 }
 
 /* ---- main ------------------------------------------------------------- */
@@ -871,6 +1069,10 @@ int main(void)
   RUN(err_duplicate_key);
   RUN(err_cannot_open);
   RUN(err_read_error);
+  RUN(err_number_forms);
+  RUN(err_lenient_layout);
+  RUN(err_times_below_rounding);
+  RUN(err_not_regular);
   RUN(err_malformed_set);
   RUN(err_set_bad_value);
   RUN(err_missing_required);

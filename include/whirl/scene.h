@@ -13,6 +13,8 @@
 #ifndef WHIRL_SCENE_H
 #define WHIRL_SCENE_H
 
+#include <stddef.h>
+
 #include "whirl/params.h"
 
 typedef enum { WHIRL_MODEL_LINEAR = 0, WHIRL_MODEL_ROD = 1 } whirl_model;
@@ -66,8 +68,30 @@ typedef struct {
 /* Defaults of docs/scenes.md (the seed's experiment), no key given yet. */
 void whirl_scene_init(whirl_scene *sc);
 
-/* Parse an INI file into sc (keys given override earlier ones). */
+/* The largest scene file read (bytes). */
+#define WHIRL_SCENE_MAX_BYTES ((size_t)1 << 20)
+
+/* Parse an INI file into sc (keys given override earlier ones).  The file
+ * must be a regular file of at most WHIRL_SCENE_MAX_BYTES: anything else
+ * ("FILE: not a regular file", "FILE: larger than 1 MiB") is WHIRL_EINVAL,
+ * decided before reading a byte (a FIFO or a device never blocks it). */
 int whirl_scene_load(whirl_scene *sc, const char *path);
+
+/* The same from text in memory (len bytes; a NUL byte among them is an
+ * error), named origin in messages: the stored scene of a run (resume). */
+int whirl_scene_load_text(whirl_scene *sc, const char *origin, const char *text, size_t len);
+
+/* Read a whole input file into *text (malloc'd, NUL-terminated, *len bytes):
+ * opened without blocking and refused unless it is a regular file of at
+ * most cap bytes (WHIRL_EINVAL, "PATH: not a regular file" or "PATH:
+ * larger than N MiB"); WHIRL_EIO on a read error. */
+int whirl_scene_read_file(const char *path, size_t cap, char **text, size_t *len);
+
+/* A number as scene files (and the command line) take it: a plain decimal,
+ * [+-] digits [. digits] [e [+-] digits], blanks around it allowed; not
+ * hexadecimal, inf, nan, empty or followed by other text, and not beyond
+ * the range of normal doubles.  NULL if fine (*x set), else why not. */
+const char *whirl_scene_number(const char *s, double *x);
 
 /* Apply one "section.key=value" override; origin/index name it in errors. */
 int whirl_scene_set(whirl_scene *sc, const char *assignment, const char *origin, int index);

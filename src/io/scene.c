@@ -11,6 +11,8 @@
 
 #include <ctype.h>
 #include <errno.h>
+#include <fcntl.h>
+#include <float.h>
 #include <ini.h>
 #include <math.h>
 #include <stdarg.h>
@@ -19,6 +21,9 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include "whirl/error.h"
 
@@ -242,21 +247,102 @@ static const char *skip_space(const char *s)
   return s;
 }
 
-/* 0: ok, 1: not a number, 2: not finite. */
-static int parse_real(const char *s, double *x)
+/* Length of the plain decimal number at s, 0 if there is none:
+ * [+-] (digits [. digits] | . digits) [(e|E) [+-] digits]. */
+static size_t decimal_span(const char *s)
 {
-  char *end;
-  *x = strtod(s, &end);
-  if (end == s || *skip_space(end) != '\0') {
-    return 1;
+  size_t i = 0, digits = 0;
+  if (s[i] == '+' || s[i] == '-') {
+    i++;
   }
-  return isfinite(*x) ? 0 : 2;
+  while (isdigit((unsigned char)s[i])) {
+    i++, digits++;
+  }
+  if (s[i] == '.') {
+    i++;
+    while (isdigit((unsigned char)s[i])) {
+      i++, digits++;
+    }
+  }
+  if (digits == 0) {
+    return 0;
+  }
+  if (s[i] == 'e' || s[i] == 'E') {
+    size_t j = i + 1, ed = 0;
+    if (s[j] == '+' || s[j] == '-') {
+      j++;
+    }
+    while (isdigit((unsigned char)s[j])) {
+      j++, ed++;
+    }
+    if (ed > 0) {
+      i = j;
+    }
+  }
+  return i;
 }
 
-/* 0: ok, 1: not an integer, 2: does not fit in a long. */
+/* The number at *p (blanks before it skipped); *p moves past it.  NULL when
+ * fine, else why not. */
+static const char *number_at(const char **p, double *x)
+{
+  char buf[400];
+  const char *s = *p;
+  while (*s == ' ' || *s == '\t') {
+    s++;
+  }
+  const size_t n = decimal_span(s);
+  if (n == 0) {
+    const char *t = s + (*s == '+' || *s == '-');
+    if (strncasecmp(t, "inf", 3) == 0 || strncasecmp(t, "nan", 3) == 0) {
+      return "not a finite number";
+    }
+    return "not a number";
+  }
+  if (n >= sizeof buf) {
+    return "not a number (too many digits)";
+  }
+  memcpy(buf, s, n);
+  buf[n] = '\0';
+  errno = 0;
+  *x = strtod(buf, NULL);
+  if (!isfinite(*x)) {
+    return "not a finite number";
+  }
+  if (errno == ERANGE) { /* below DBL_MIN: subnormal or rounded to 0 */
+    return "underflows (nonzero but smaller in magnitude than 2.2e-308, the smallest normal "
+           "double)";
+  }
+  *p = s + n;
+  return NULL;
+}
+
+const char *whirl_scene_number(const char *s, double *x)
+{
+  const char *p = s;
+  const char *why = number_at(&p, x);
+  if (why == NULL && *skip_space(p) != '\0') {
+    const char *t = s;
+    while (*t == ' ' || *t == '\t') {
+      t++;
+    }
+    t += *t == '+' || *t == '-';
+    why = t[0] == '0' && (t[1] == 'x' || t[1] == 'X')
+              ? "not a plain decimal number (hexadecimal is not taken)"
+              : "not a number";
+  }
+  return why;
+}
+
+/* 0: ok, 1: not an integer, 2: does not fit in a long.  Plain decimal
+ * digits with an optional sign. */
 static int parse_long(const char *s, long *x)
 {
   char *end;
+  const char *d = s + (*s == '+' || *s == '-');
+  if (!isdigit((unsigned char)*d)) {
+    return 1;
+  }
   errno = 0;
   *x = strtol(s, &end, 10);
   if (end == s || *skip_space(end) != '\0') {
@@ -300,10 +386,9 @@ static int fail_range(const key_def *k, const char *v, const scene_loc *at)
 static int set_real(whirl_scene *sc, const key_def *k, const char *v, const scene_loc *at)
 {
   double x;
-  int bad = parse_real(v, &x);
-  if (bad) {
-    return fail_at(at, k->name, "%s (got '%s')", bad == 1 ? "not a number" : "not a finite number",
-                   v);
+  const char *why = whirl_scene_number(v, &x);
+  if (why != NULL) {
+    return fail_at(at, k->name, "%s (got '%s')", why, v);
   }
   if (!in_range(k, x)) {
     return fail_range(k, v, at);
@@ -435,6 +520,31 @@ const whirl_scene_key *whirl_scene_find(const whirl_scene *sc, const char *name)
 
 /* ---- one assignment, from the file or from --set ---------------------- */
 
+/* An override of the rate replaces the whole group drive.rpm, drive.omega,
+ * drive.sp: the scene's own rate key is forgotten (drive.sp, which wins in
+ * whirl_params_derive, is reset when rpm or omega replaces it). */
+static void replace_rate(whirl_scene *sc, const key_def *k)
+{
+  size_t i;
+  int mine = 0;
+  for (i = 0; i < NSPEED; i++) {
+    mine |= strcmp(k->name, speed_keys[i]) == 0;
+  }
+  if (!mine) {
+    return;
+  }
+  for (i = 0; i < NSPEED; i++) {
+    const int r = record_index(sc, speed_keys[i]);
+    if (r >= 0 && strcmp(speed_keys[i], k->name) != 0) {
+      memmove(&sc->keys[r], &sc->keys[r + 1], (size_t)(sc->nkeys - r - 1) * sizeof sc->keys[0]);
+      sc->nkeys--;
+    }
+  }
+  if (strcmp(k->name, "drive.sp") != 0) {
+    sc->phys.sp_given = 0;
+  }
+}
+
 /* seen[] (NULL for --set): line where each key was given in this file. */
 static int scene_assign(whirl_scene *sc, const char *section, const char *key, const char *value,
                         const scene_loc *at, int *seen)
@@ -457,8 +567,14 @@ static int scene_assign(whirl_scene *sc, const char *section, const char *key, c
   if (seen != NULL && seen[ik] != 0) {
     return fail_at(at, k->name, "given twice (first at line %d)", seen[ik]);
   }
+  if (value[0] == '\0') {
+    return fail_at(at, k->name, "empty value (leave the key out for its default)");
+  }
   if ((st = set_value(sc, k, value, at)) != WHIRL_OK) {
     return st;
+  }
+  if (seen == NULL) {
+    replace_rate(sc, k);
   }
   record_key(sc, k->name, at);
   if (seen != NULL) {
@@ -471,11 +587,12 @@ static int scene_assign(whirl_scene *sc, const char *section, const char *key, c
 
 typedef struct {
   whirl_scene *sc;
-  FILE *fp;
-  scene_loc at;    /* the file and its current line */
-  int status;      /* first failure; WHIRL_OK while none */
-  int err_line;    /* line of that failure */
-  int seen[NKEYS]; /* line where each key was given, 0 = not yet */
+  const char *text; /* the whole scene, len bytes (may hold NUL bytes) */
+  size_t len, pos;  /* pos: start of the next line */
+  scene_loc at;     /* the file and its current line */
+  int status;       /* first failure; WHIRL_OK while none */
+  int err_line;     /* line of that failure */
+  int seen[NKEYS];  /* line where each key was given, 0 = not yet */
 } scene_file;
 
 static void file_fail(scene_file *f, int status)
@@ -484,13 +601,19 @@ static void file_fail(scene_file *f, int status)
   f->err_line = f->at.line;
 }
 
+#define BOM "\xEF\xBB\xBF"
+
 /* Drop a UTF-8 byte order mark and leading blanks: inih would take an
- * indented line for the continuation of the previous value. */
-static void strip_line_start(char *s, int first)
+ * indented line for the continuation of the previous value.  Only the
+ * first line may start with one mark (inih would drop a second silently). */
+static int strip_line_start(scene_file *f, char *s)
 {
   char *p = s;
-  if (first && memcmp(p, "\xEF\xBB\xBF", 3) == 0) {
+  if (f->at.line == 1 && memcmp(p, BOM, 3) == 0) {
     p += 3;
+  }
+  if (memcmp(p, BOM, 3) == 0) {
+    return fail_at(&f->at, NULL, "byte order mark not at the start of the file");
   }
   while (*p == ' ' || *p == '\t') {
     p++;
@@ -498,24 +621,30 @@ static void strip_line_start(char *s, int first)
   if (p != s) {
     memmove(s, p, strlen(p) + 1);
   }
+  return WHIRL_OK;
 }
 
-/* The buffer filled up before the end of the line. */
-static int line_too_long(const char *s, int num, FILE *fp)
+/* A scene is text: no NUL byte (what follows it would be ignored), no
+ * control character but tab, and CR only before LF (or at the end). */
+static int check_bytes(const scene_loc *at, const char *s, size_t n)
 {
-  size_t n = strlen(s);
-  int c;
-  if (n + 1 < (size_t)num || s[n - 1] == '\n') {
-    return 0;
+  for (size_t i = 0; i < n; i++) {
+    const unsigned char c = (unsigned char)s[i];
+    if (c == '\0') {
+      return fail_at(at, NULL, "NUL byte at column %zu (a scene is text; what follows it would "
+                     "be ignored)", i + 1);
+    }
+    if ((c < 0x20 && c != '\t' && c != '\n' && !(c == '\r' && (i + 1 == n || s[i + 1] == '\n'))) ||
+        c == 0x7f) {
+      return fail_at(at, NULL, "control character 0x%02x at column %zu (a scene is text)", c,
+                     i + 1);
+    }
   }
-  if ((c = fgetc(fp)) == EOF) {
-    return 0;
-  }
-  ungetc(c, fp);
-  return 1;
+  return WHIRL_OK;
 }
 
-/* A section header is checked where it stands, even if no key follows. */
+/* A section header is checked where it stands, even if no key follows;
+ * only blanks or a comment may follow its ']'. */
 static int check_header(const scene_file *f, const char *s)
 {
   char name[64];
@@ -526,23 +655,42 @@ static int check_header(const scene_file *f, const char *s)
   }
   n = (size_t)(end - s - 1);
   snprintf(name, sizeof name, "%.*s", (int)(n < sizeof name ? n : sizeof name - 1), s + 1);
-  return is_section(name) ? WHIRL_OK : fail_section(&f->at, name);
+  if (!is_section(name)) {
+    return fail_section(&f->at, name);
+  }
+  const char *rest = skip_space(end + 1);
+  if (*rest != '\0' && *rest != ';' && *rest != '#') {
+    size_t m = strcspn(rest, "\r\n");
+    return fail_at(&f->at, NULL, "[%s]: text after the section header ('%.*s')", name,
+                   (int)(m < 20 ? m : 20), rest);
+  }
+  return WHIRL_OK;
 }
 
-/* ini_reader: fgets that counts lines, so f->at.line is the handler's line. */
+/* ini_reader over the text in memory, a line at a time, counting lines so
+ * that f->at.line is the handler's line. */
 static char *scene_reader(char *str, int num, void *stream)
 {
   scene_file *f = stream;
-  if (f->status != WHIRL_OK || fgets(str, num, f->fp) == NULL) {
+  if (f->status != WHIRL_OK || f->pos >= f->len) {
     return NULL; /* stop at the first failure */
   }
+  const char *line = f->text + f->pos;
+  const char *nl = memchr(line, '\n', f->len - f->pos);
+  const size_t n = nl ? (size_t)(nl - line) + 1 : f->len - f->pos; /* with its '\n' */
   f->at.line++;
-  if (line_too_long(str, num, f->fp)) {
+  f->pos += n;
+  if (check_bytes(&f->at, line, n) != WHIRL_OK) {
+    file_fail(f, WHIRL_EINVAL);
+    return NULL;
+  }
+  if (n + 1 > (size_t)num) {
     file_fail(f, fail_at(&f->at, NULL, "line too long (more than %d characters)", num - 2));
     return NULL;
   }
-  strip_line_start(str, f->at.line == 1);
-  if (check_header(f, str) != WHIRL_OK) {
+  memcpy(str, line, n);
+  str[n] = '\0';
+  if (strip_line_start(f, str) != WHIRL_OK || check_header(f, str) != WHIRL_OK) {
     file_fail(f, WHIRL_EINVAL);
     return NULL;
   }
@@ -596,29 +744,91 @@ static int file_status(const scene_file *f, int ret)
     scene_loc at = {f->at.origin, ret};
     return fail_at(&at, NULL, "syntax error (expected '[section]' or 'key = value')");
   }
-  if (f->status == WHIRL_OK && ferror(f->fp)) {
-    return whirl_error_set(WHIRL_EIO, "%s:%d: read error: %s", f->at.origin, f->at.line,
-                           strerror(errno));
-  }
   return f->status;
+}
+
+int whirl_scene_load_text(whirl_scene *sc, const char *origin, const char *text, size_t len)
+{
+  scene_file f = {0};
+  f.sc = sc;
+  f.at.origin = origin;
+  f.text = text;
+  f.len = len;
+  const int st = file_status(&f, ini_parse_stream(scene_reader, &f, scene_handler, &f));
+  if (st == WHIRL_OK) {
+    snprintf(sc->source, sizeof sc->source, "%s", origin);
+    sc->source_lines = f.at.line;
+  }
+  return st;
+}
+
+int whirl_scene_read_file(const char *path, size_t cap, char **text, size_t *len)
+{
+  struct stat st;
+  *text = NULL;
+  *len = 0;
+  /* O_NONBLOCK: opening a FIFO must not wait for a writer */
+  const int fd = open(path, O_RDONLY | O_NONBLOCK | O_CLOEXEC | O_NOCTTY);
+  if (fd < 0) {
+    WHIRL_FAIL(WHIRL_EINVAL, "%s: cannot open: %s", path, strerror(errno));
+  }
+  if (fstat(fd, &st) != 0) {
+    const int e = errno;
+    close(fd);
+    WHIRL_FAIL(WHIRL_EIO, "%s: cannot stat: %s", path, strerror(e));
+  }
+  if (!S_ISREG(st.st_mode)) {
+    close(fd);
+    WHIRL_FAIL(WHIRL_EINVAL, "%s: not a regular file", path);
+  }
+  if ((unsigned long long)st.st_size > cap) {
+    close(fd);
+    WHIRL_FAIL(WHIRL_EINVAL, "%s: larger than %zu %s", path,
+               cap % (1u << 20) == 0 ? cap >> 20 : cap, cap % (1u << 20) == 0 ? "MiB" : "bytes");
+  }
+  char *buf = malloc(cap + 1);
+  if (buf == NULL) {
+    close(fd);
+    WHIRL_FAIL(WHIRL_ENOMEM, "%s: no memory to read it", path);
+  }
+  size_t n = 0;
+  for (;;) { /* to the end, or past cap if it grew meanwhile */
+    const ssize_t r = read(fd, buf + n, cap + 1 - n);
+    if (r < 0 && errno == EINTR) {
+      continue;
+    }
+    if (r < 0) {
+      const int e = errno;
+      free(buf);
+      close(fd);
+      WHIRL_FAIL(WHIRL_EIO, "%s: read error: %s", path, strerror(e));
+    }
+    if (r == 0 || (n += (size_t)r) > cap) {
+      break;
+    }
+  }
+  close(fd);
+  if (n > cap) {
+    free(buf);
+    WHIRL_FAIL(WHIRL_EINVAL, "%s: larger than %zu %s", path,
+               cap % (1u << 20) == 0 ? cap >> 20 : cap, cap % (1u << 20) == 0 ? "MiB" : "bytes");
+  }
+  buf[n] = '\0';
+  *text = buf;
+  *len = n;
+  return WHIRL_OK;
 }
 
 int whirl_scene_load(whirl_scene *sc, const char *path)
 {
-  scene_file f = {0};
-  int st;
-  f.sc = sc;
-  f.at.origin = path;
-  f.fp = fopen(path, "r");
-  if (f.fp == NULL) {
-    WHIRL_FAIL(WHIRL_EINVAL, "%s: cannot open: %s", path, strerror(errno));
+  char *text;
+  size_t len;
+  int st = whirl_scene_read_file(path, WHIRL_SCENE_MAX_BYTES, &text, &len);
+  if (st != WHIRL_OK) {
+    return st;
   }
-  st = file_status(&f, ini_parse_stream(scene_reader, &f, scene_handler, &f));
-  fclose(f.fp);
-  if (st == WHIRL_OK) {
-    snprintf(sc->source, sizeof sc->source, "%s", path);
-    sc->source_lines = f.at.line;
-  }
+  st = whirl_scene_load_text(sc, path, text, len);
+  free(text);
   return st;
 }
 
@@ -929,30 +1139,36 @@ static int derive(whirl_scene *sc)
 
 /* drive.schedule = "t0:f0, t1:f1, ...": times in s, strictly increasing,
  * from t0 >= 0; f the fraction of the nominal rate, piecewise linear
- * between the points and constant outside them. */
+ * between the points and constant outside them.  The numbers are plain
+ * decimals (whirl_scene_number); one ',' between points, none after the last. */
 static int check_schedule(whirl_scene *sc)
 {
-  const char *p = sc->schedule;
+  const char *p = sc->schedule, *why;
   sc->nsched = 0;
-  while (*p != '\0') {
-    char *end;
-    while (*p == ' ' || *p == ',') {
-      p++;
-    }
-    if (*p == '\0') {
-      break;
-    }
+  if (*skip_space(p) == '\0') {
+    return WHIRL_OK;
+  }
+  for (;;) {
+    double t, f;
     if (sc->nsched >= WHIRL_SCENE_MAX_SCHEDULE) {
       return fail_key(sc, "drive.schedule", "more than %d points", WHIRL_SCENE_MAX_SCHEDULE);
     }
-    const double t = strtod(p, &end);
-    if (end == p || *end != ':') {
-      return fail_key(sc, "drive.schedule", "expected TIME:FRACTION pairs (at '%.20s')", p);
+    const char *at = skip_space(p);
+    if (*at == '\0' || *at == ',') {
+      return fail_key(sc, "drive.schedule", "%s (expected TIME:FRACTION)",
+                      sc->nsched > 0 ? "a ',' with no point after it" : "no point before ','");
     }
-    p = end + 1;
-    const double f = strtod(p, &end);
-    if (end == p || !isfinite(t) || !isfinite(f) || t < 0) {
-      return fail_key(sc, "drive.schedule", "expected TIME:FRACTION with finite numbers, TIME >= 0");
+    if ((why = number_at(&p, &t)) != NULL || *p != ':') {
+      return fail_key(sc, "drive.schedule", "expected TIME:FRACTION pairs (at '%.20s'%s%s)", at,
+                      why ? ": TIME " : "", why ? why : "");
+    }
+    p++;
+    if ((why = number_at(&p, &f)) != NULL) {
+      return fail_key(sc, "drive.schedule", "expected TIME:FRACTION pairs (at '%.20s': FRACTION %s)",
+                      at, why);
+    }
+    if (t < 0) {
+      return fail_key(sc, "drive.schedule", "TIME must be >= 0 s (got %g)", t);
     }
     if (sc->nsched > 0 && !(t > sc->sched_t[sc->nsched - 1])) {
       return fail_key(sc, "drive.schedule", "times must increase (%g after %g)", t,
@@ -961,13 +1177,43 @@ static int check_schedule(whirl_scene *sc)
     sc->sched_t[sc->nsched] = t;
     sc->sched_f[sc->nsched] = f;
     sc->nsched++;
-    p = end;
-    while (*p == ' ') {
-      p++;
+    p = skip_space(p);
+    if (*p == '\0') {
+      return WHIRL_OK;
     }
-    if (*p != '\0' && *p != ',') {
+    if (*p != ',') {
       return fail_key(sc, "drive.schedule", "expected ',' between points (at '%.20s')", p);
     }
+    p++;
+  }
+}
+
+/* Times below the rounding of the solver's clock.  The rod runs count time
+ * in units of tau (docs/model.md): a step or a run shorter than DBL_EPSILON
+ * tau is below the rounding unit of times of order tau, so t + dt == t
+ * where the run is resumed, a ramp ends or a frame is stored.  Likewise two
+ * stored frames closer than DBL_EPSILON t_end fall on the same double. */
+static int check_times(const whirl_scene *sc)
+{
+  const double tau = sc->phys.tau, eps = DBL_EPSILON;
+  const double t_end = sc->t_end > 0 ? sc->t_end : 3 * tau;
+  if (sc->t_end > 0 && !(sc->t_end >= eps * tau)) {
+    return fail_key(sc, "numerics.t_end",
+                    "%g s is shorter than the rounding unit of the solver's clock, DBL_EPSILON "
+                    "tau = %.3g s (tau = %.4g s): must be at least that",
+                    sc->t_end, eps * tau, tau);
+  }
+  if (sc->step > 0 && !(sc->step >= eps * fmax(tau, t_end))) {
+    return fail_key(sc, "numerics.step",
+                    "%g s is below the rounding unit of the run's times, DBL_EPSILON max(tau, "
+                    "t_end) = %.3g s: must be at least that",
+                    sc->step, eps * fmax(tau, t_end));
+  }
+  if (sc->interval > 0 && !(sc->interval >= eps * t_end)) {
+    return fail_key(sc, "output.interval",
+                    "%g s is below the rounding unit of the frame times, DBL_EPSILON t_end = "
+                    "%.3g s: consecutive frames would fall on the same time",
+                    sc->interval, eps * t_end);
   }
   return WHIRL_OK;
 }
@@ -988,5 +1234,8 @@ int whirl_scene_finish(whirl_scene *sc)
   if (sc->drive == WHIRL_DRIVE_TRANSVERSE_TORQUE) {
     sc->phys.psi = 0; /* the pinned rod at rest stands along z */
   }
-  return derive(sc);
+  if ((st = derive(sc)) != WHIRL_OK) {
+    return st;
+  }
+  return check_times(sc);
 }
