@@ -55,7 +55,7 @@ expect "top-level help" 0 $BIN --help
 expect "MAX below MIN" 2 $BIN linear --sp 1:0:5
 grep_err "names --sp" '^whirl linear: --sp: '
 expect "not a number" 2 $BIN linear --psi abc
-grep_err "names --psi" '^whirl linear: --psi: .abc. is not a finite number'
+grep_err "names --psi" '^whirl linear: --psi: .abc. is not a number'
 expect "psi 90" 2 $BIN linear --psi 90
 expect "nan" 2 $BIN linear --eccentricity nan
 expect "negative eccentricity" 2 $BIN linear --eccentricity -0.1

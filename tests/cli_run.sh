@@ -90,5 +90,6 @@ grep_err "names the file" 'none.ini'
 expect "no scene" 2 $BIN run
 expect "run help" 0 $BIN run --help
 grep_out "help lists --set" '--set SECTION.KEY=VALUE'
-expect "unwritable output" 1 $BIN run scenes/default.ini -o "$TMPD/nodir/x.h5"
+# an output that cannot be created is bad input, refused before computing (issue 9)
+expect "unwritable output" 2 $BIN run scenes/default.ini -o "$TMPD/nodir/x.h5"
 finish

@@ -101,7 +101,11 @@ int whirl_cmd_continue(int argc, char **argv)
   if ((st = cli_problem_check(&spec, &pb)) != 0) {
     return st;
   }
-  if (pb.sp.parts == 3 || !(pb.sp.max > pb.sp.min)) {
+  if (pb.sp.parts == 3) {
+    return cli_bad(&spec, "--sp", "takes MIN:MAX without a COUNT (the continuation chooses its "
+                                  "own steps)");
+  }
+  if (!(pb.sp.max > pb.sp.min)) {
     return cli_bad(&spec, "--sp", "give MIN:MAX with MIN < MAX");
   }
   whirl_rod_params rp;

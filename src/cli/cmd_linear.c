@@ -15,12 +15,13 @@
 #include "whirl/error.h"
 #include "whirl/h5.h"
 #include "whirl/linear.h"
+#include "whirl/outpath.h"
 #include "whirl/output.h"
 #include "whirl/tsv.h"
 
 typedef struct {
   cli_problem pb;
-  int shape, folds, cusp, frames, points;
+  int shape, folds, cusp, frames, points, force;
   const char *out;
 } linear_args;
 
@@ -98,16 +99,46 @@ static int write_shape(const linear_args *a, const whirl_linear *lin, const doub
   return st;
 }
 
+/* Bytes a shape request needs: the positions in memory (3 doubles a
+ * point), and what it writes: the same doubles in the HDF5 file plus its
+ * fixed part (under 64 KiB), or on stdout a TSV row of five %.12g numbers
+ * (at most 19 characters and a separator each) a point. */
+static void shape_estimate(const linear_args *a, double *mem, double *disk)
+{
+  const double pts = (double)a->frames * (double)a->points;
+  *mem = pts * 3 * sizeof(double);
+  *disk = a->out != NULL ? pts * 3 * sizeof(double) + 65536.0 : pts * 5 * 20;
+}
+
 static int do_shape(const linear_args *a)
 {
-  whirl_linear lin;
-  int st = whirl_linear_solve(&lin, a->pb.sp.min, a->pb.psi, a->pb.eccentricity);
-  if (st != WHIRL_OK) {
+  double mem, disk;
+  shape_estimate(a, &mem, &disk);
+  if (!a->force && (mem > WHIRL_CLI_LIMIT_MEMORY || disk > WHIRL_CLI_LIMIT_DISK)) {
+    fprintf(stderr,
+            "whirl linear: --shape with %d frames x %d points needs about %.3g GiB of memory and "
+            "writes about %.3g GiB; refused (limits 8 and 16 GiB: --force to run anyway)\n",
+            a->frames, a->points, mem / (1024.0 * 1024 * 1024), disk / (1024.0 * 1024 * 1024));
+    return 2;
+  }
+  /* the output is checked and locked before any computation */
+  int st;
+  if (a->out != NULL &&
+      (st = whirl_outpath_claim("-o", a->out, a->force ? WHIRL_OUTPATH_FORCE : 0u, NULL, 0)) !=
+          WHIRL_OK) {
     return fail(st);
   }
+  whirl_linear lin;
+  st = whirl_linear_solve(&lin, a->pb.sp.min, a->pb.psi, a->pb.eccentricity);
   const size_t n = (size_t)a->frames * (size_t)a->points * 3;
-  double *r = malloc(n * sizeof *r);
-  if (r == NULL) {
+  double *r = st == WHIRL_OK ? malloc(n * sizeof *r) : NULL;
+  if (st != WHIRL_OK || r == NULL) {
+    if (a->out != NULL) {
+      whirl_outpath_release(a->out);
+    }
+    if (st != WHIRL_OK) {
+      return fail(st);
+    }
     fprintf(stderr, "whirl linear: no memory for %zu points\n", n / 3);
     return 1;
   }
@@ -115,6 +146,7 @@ static int do_shape(const linear_args *a)
   if (a->out != NULL) {
     st = write_shape(a, &lin, r);
     free(r);
+    whirl_outpath_release(a->out);
     if (st != WHIRL_OK) {
       return fail(st);
     }
@@ -136,7 +168,7 @@ static int do_shape(const linear_args *a)
 int whirl_cmd_linear(int argc, char **argv)
 {
   linear_args a = {.frames = 30, .points = 101};
-  cli_opt opts[CLI_PROBLEM_NOPTS + 6];
+  cli_opt opts[CLI_PROBLEM_NOPTS + 7];
   cli_problem_init(&a.pb, opts, "0.1:1e4:50");
   opts[CLI_PROBLEM_NOPTS + 0] =
       (cli_opt){"--shape", NULL, "-", "", "print the shape x, y, z over one period at one Sp",
@@ -157,11 +189,16 @@ int whirl_cmd_linear(int argc, char **argv)
       (cli_opt){"--cusp", NULL, "-", "",
                 "print the eccentricity E_c where the folds merge, and its Sp", OPT_FLAG, &a.cusp,
                 0};
+  opts[CLI_PROBLEM_NOPTS + 6] =
+      (cli_opt){"--force", NULL, "-", "",
+                "--shape even if it needs more than 8 GiB of memory or writes more than 16 GiB, "
+                "or -o through a symbolic link",
+                OPT_FLAG, &a.force, 0};
   cli_spec spec = {"linear", "whirl linear [options]",
                    "The seed paper's linear model (Machin equation, resistive-force drag), "
                    "steady rotation.\nPrints Sp, Fz, Tz, Txy, delta, dtheta (MODEL.md "
                    "normalisation) as TSV.",
-                   opts, CLI_PROBLEM_NOPTS + 6, 0, 0, {0}};
+                   opts, CLI_PROBLEM_NOPTS + 7, 0, 0, {0}};
   int st = cli_parse(&spec, argc, argv);
   if (st != 0) {
     return st == 1 ? 0 : 2;
@@ -174,6 +211,9 @@ int whirl_cmd_linear(int argc, char **argv)
   }
   if (a.out != NULL && !a.shape) {
     return cli_bad(&spec, "-o", "only with --shape");
+  }
+  if (a.force && !a.shape) {
+    return cli_bad(&spec, "--force", "only with --shape");
   }
   if (a.frames < 1 || a.frames > 100000 || a.points < 2 || a.points > 1000000) {
     return cli_bad(&spec, "--frames", "need 1 <= frames <= 1e5 and 2 <= points <= 1e6");

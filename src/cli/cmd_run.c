@@ -14,7 +14,7 @@
 #include "cli/opts.h"
 #include "whirl/error.h"
 #include "whirl/h5.h"
-#include "whirl/lock.h"
+#include "whirl/outpath.h"
 #include "whirl/run.h"
 #include "whirl/scene.h"
 #include "whirl/tsv.h"
@@ -45,10 +45,8 @@ static void catch_signals(void)
   }
 }
 
-/* Requests above these need --force: memory for the frames and the solver,
- * and the size of the output file. */
-#define LIMIT_MEMORY (8.0 * 1024 * 1024 * 1024)
-#define LIMIT_DISK (16.0 * 1024 * 1024 * 1024)
+#define LIMIT_MEMORY WHIRL_CLI_LIMIT_MEMORY
+#define LIMIT_DISK WHIRL_CLI_LIMIT_DISK
 
 /* The rod's Jacobian has condition ~N^4 (bending, 1/ds^4): beyond 1e4
  * segments that is 1e16, the end of double precision. */
@@ -82,18 +80,22 @@ static int progress(void *ctx, double fraction, double t, double eta)
 static int progress(void *ctx, double fraction, double t, double eta);
 static int scene_of(const char *h5, whirl_scene *sc, const cli_list *sets);
 
-static int do_resume(const cli_spec *spec, const char *h5, const cli_list *sets)
+static int do_resume(const cli_spec *spec, const char *h5, const cli_list *sets, int force)
 {
   whirl_scene sc;
   int st;
   if (spec->npositional != 0) {
     return cli_bad(spec, "--resume", "takes the output file, not a scene");
   }
-  if ((st = scene_of(h5, &sc, sets)) != WHIRL_OK) {
+  /* the file is continued in place, its .xmf rewritten: checked and locked
+   * before it is read */
+  const unsigned flags = WHIRL_OUTPATH_EXISTING | WHIRL_OUTPATH_XMF | (force ? WHIRL_OUTPATH_FORCE : 0u);
+  if ((st = whirl_outpath_claim("--resume", h5, flags, NULL, 0)) != WHIRL_OK) {
     fprintf(stderr, "whirl run: %s\n", whirl_error_message());
     return whirl_status_exit_code(st);
   }
-  if ((st = whirl_lock_acquire(h5)) != WHIRL_OK) {
+  if ((st = scene_of(h5, &sc, sets)) != WHIRL_OK) {
+    whirl_outpath_release(h5);
     fprintf(stderr, "whirl run: %s\n", whirl_error_message());
     return whirl_status_exit_code(st);
   }
@@ -102,7 +104,7 @@ static int do_resume(const cli_spec *spec, const char *h5, const cli_list *sets)
   whirl_run_result res;
   progress_state ps = {isatty(STDERR_FILENO), -1};
   st = whirl_run_resume(&sc, h5, whirl_cli_command_line(), progress, &ps, &res);
-  whirl_lock_release(h5);
+  whirl_outpath_release(h5);
   if (ps.tty) {
     fputc('\n', stderr);
   }
@@ -117,29 +119,37 @@ static int do_resume(const cli_spec *spec, const char *h5, const cli_list *sets)
 }
 
 /* OUT.h5 from -o, else [output] file, else the scene's name with .h5 in
- * the current directory. */
-static void output_path(const whirl_scene *sc, const char *opt, char *buf, size_t cap)
+ * the current directory; *label names its origin in messages.  -1 if there
+ * is none (a scene from --set alone) or it does not fit. */
+static int output_path(const whirl_scene *sc, const char *opt, char *buf, size_t cap,
+                       const char **label)
 {
+  int n;
   if (opt != NULL) {
-    snprintf(buf, cap, "%s", opt);
-    return;
+    *label = "-o";
+    n = snprintf(buf, cap, "%s", opt);
+  } else if (sc->file[0] != '\0') {
+    *label = "output.file";
+    n = snprintf(buf, cap, "%s", sc->file);
+  } else if (sc->source[0] != '\0') {
+    const char *base = strrchr(sc->source, '/');
+    base = base ? base + 1 : sc->source;
+    const char *dot = strrchr(base, '.');
+    const int len = dot ? (int)(dot - base) : (int)strlen(base);
+    *label = "output";
+    n = snprintf(buf, cap, "%.*s.h5", len, base);
+  } else {
+    *label = "-o";
+    return -1;
   }
-  if (sc->file[0] != '\0') {
-    snprintf(buf, cap, "%s", sc->file);
-    return;
-  }
-  const char *base = strrchr(sc->source, '/');
-  base = base ? base + 1 : sc->source;
-  const char *dot = strrchr(base, '.');
-  const int len = dot ? (int)(dot - base) : (int)strlen(base);
-  snprintf(buf, cap, "%.*s.h5", len, base);
+  return n >= 0 && (size_t)n < cap ? 0 : -1;
 }
 
 static int load(whirl_scene *sc, const char *path, const cli_list *sets)
 {
   int st;
   whirl_scene_init(sc);
-  if ((st = whirl_scene_load(sc, path)) != WHIRL_OK) {
+  if (path != NULL && (st = whirl_scene_load(sc, path)) != WHIRL_OK) {
     return st;
   }
   for (int i = 0; i < sets->n; i++) {
@@ -155,7 +165,7 @@ static int load(whirl_scene *sc, const char *path, const cli_list *sets)
 static int scene_of(const char *h5, whirl_scene *sc, const cli_list *sets)
 {
   enum { CAP = 1 << 20 };
-  char *text = malloc(CAP), src[256], ovr[2048], tmp[64];
+  char *text = malloc(CAP), src[256], ovr[2048];
   if (text == NULL) {
     return whirl_error_set(WHIRL_ENOMEM, "resume: no memory");
   }
@@ -171,16 +181,10 @@ static int scene_of(const char *h5, whirl_scene *sc, const cli_list *sets)
     return whirl_error_set(WHIRL_EINVAL, "%s: not a whirl rod run to resume (%s)", h5,
                            whirl_error_message());
   }
-  snprintf(tmp, sizeof tmp, "/tmp/whirl-resume-%ld.ini", (long)getpid());
-  FILE *f = fopen(tmp, "w");
-  if (f == NULL || fputs(text, f) < 0 || fclose(f) != 0) {
-    free(text);
-    return whirl_error_set(WHIRL_EIO, "resume: cannot write %s", tmp);
-  }
-  free(text);
+  /* parsed from memory: no temporary file (one in /tmp could be a planted link) */
   whirl_scene_init(sc);
-  st = whirl_scene_load(sc, tmp);
-  unlink(tmp);
+  st = whirl_scene_load_text(sc, src[0] ? src : "(stored scene)", text, strlen(text));
+  free(text);
   snprintf(sc->source, sizeof sc->source, "%s", src);
   int k = 0;
   for (char *line = strtok(ovr, "\n"); st == WHIRL_OK && line != NULL; line = strtok(NULL, "\n")) {
@@ -207,10 +211,11 @@ int whirl_cmd_run(int argc, char **argv)
        "continue the rod run in OUT.h5 from its last checkpoint (no SCENE)", OPT_STRING, &resume,
        0},
       {"--force", NULL, "-", "",
-       "run even if it needs more than 8 GiB of memory or writes more than 16 GiB", OPT_FLAG,
+       "run even if it needs more than 8 GiB of memory or writes more than 16 GiB, or "
+       "write through a symbolic link", OPT_FLAG,
        &force, 0},
   };
-  cli_spec spec = {"run", "whirl run SCENE [-o OUT.h5] [--set SECTION.KEY=VALUE ...]",
+  cli_spec spec = {"run", "whirl run [SCENE] [-o OUT.h5] [--set SECTION.KEY=VALUE ...]",
                    "Run the setup a scene file describes (docs/scenes.md) and write its HDF5\n"
                    "output (docs/output.md).  Prints the observables as TSV on stdout.",
                    opts, (int)(sizeof opts / sizeof *opts), 1, 0, {0}};
@@ -219,18 +224,27 @@ int whirl_cmd_run(int argc, char **argv)
     return st == 1 ? 0 : 2;
   }
   if (resume != NULL) {
-    return do_resume(&spec, resume, &sets);
+    return do_resume(&spec, resume, &sets, force);
   }
-  if (spec.npositional != 1) {
-    return cli_bad(&spec, "SCENE", "exactly one scene file is needed");
+  if (spec.npositional > 1 || (spec.npositional == 0 && sets.n == 0)) {
+    return cli_bad(&spec, "SCENE", "one scene file is needed (or a scene from --set alone)");
   }
+  const char *scene = spec.npositional == 1 ? spec.positional[0] : NULL;
   whirl_scene sc;
-  if ((st = load(&sc, spec.positional[0], &sets)) != WHIRL_OK) {
+  if ((st = load(&sc, scene, &sets)) != WHIRL_OK) {
     fprintf(stderr, "%s\n", whirl_error_message());
     return whirl_status_exit_code(st);
   }
-  char path[512];
-  output_path(&sc, out, path, sizeof path);
+  char path[WHIRL_OUTPATH_MAX + 1];
+  const char *label = "-o";
+  if (!no_output && output_path(&sc, out, path, sizeof path, &label) != 0) {
+    if (scene == NULL && out == NULL) {
+      return cli_bad(&spec, "-o", "a scene from --set alone needs -o OUT.h5 (or output.file)");
+    }
+    fprintf(stderr, "whirl run: %s %.40s...: longer than %d characters\n", label,
+            out ? out : sc.file, WHIRL_OUTPATH_MAX);
+    return 2;
+  }
   if (sc.model == WHIRL_MODEL_ROD && sc.segments > MAX_SEGMENTS) {
     const whirl_scene_key *k = whirl_scene_find(&sc, "rod.segments");
     fprintf(stderr,
@@ -249,7 +263,9 @@ int whirl_cmd_run(int argc, char **argv)
             sc.source, mem / (1024.0 * 1024 * 1024), disk / (1024.0 * 1024 * 1024));
     return 2;
   }
-  if (!no_output && (st = whirl_lock_acquire(path)) != WHIRL_OK) {
+  const unsigned flags =
+      (sc.model == WHIRL_MODEL_ROD ? WHIRL_OUTPATH_XMF : 0u) | (force ? WHIRL_OUTPATH_FORCE : 0u);
+  if (!no_output && (st = whirl_outpath_claim(label, path, flags, &scene, 1)) != WHIRL_OK) {
     fprintf(stderr, "whirl run: %s\n", whirl_error_message());
     return whirl_status_exit_code(st);
   }
@@ -260,7 +276,7 @@ int whirl_cmd_run(int argc, char **argv)
   progress_state ps = {isatty(STDERR_FILENO), -1};
   st = whirl_run(&sc, no_output ? NULL : path, whirl_cli_command_line(), progress, &ps, &res);
   if (!no_output) {
-    whirl_lock_release(path);
+    whirl_outpath_release(path);
   }
   if (st != WHIRL_OK) {
     if (ps.tty) {

@@ -9,6 +9,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "whirl/scene.h"
+
 int cli_bad(const cli_spec *spec, const char *opt, const char *fmt, ...)
 {
   va_list ap;
@@ -20,20 +22,25 @@ int cli_bad(const cli_spec *spec, const char *opt, const char *fmt, ...)
   return 2;
 }
 
-static int parse_double(const char *s, double *v)
+/* A plain decimal number, as scene files take it (whirl_scene_number: no
+ * hex, inf, nan, empty, trailing text or underflow). */
+static int parse_double(const char *s, double *v, const char **why)
 {
-  char *end;
-  errno = 0;
-  *v = strtod(s, &end);
-  while (end != s && (*end == ' ' || *end == '\t')) {
-    end++;
+  const char *w = whirl_scene_number(s, v);
+  if (why != NULL) {
+    *why = w;
   }
-  return end != s && *end == '\0' && errno != ERANGE && isfinite(*v);
+  return w == NULL;
 }
 
+/* Decimal digits with an optional sign, nothing else. */
 static int parse_int(const char *s, int *v)
 {
   char *end;
+  const char *d = s + (*s == '+' || *s == '-');
+  if (*d < '0' || *d > '9') {
+    return 0;
+  }
   errno = 0;
   long l = strtol(s, &end, 10);
   if (end == s || *end != '\0' || errno == ERANGE || l < INT_MIN || l > INT_MAX) {
@@ -62,14 +69,28 @@ static int parse_range(const char *s, cli_range *r, const char **why)
     }
     *p++ = '\0';
   }
+  static char msg[128];
+  const char *w = NULL;
   *why = "expected MIN:MAX:COUNT (or MIN:MAX, or one value)";
-  if (n > 3 || !parse_double(field[0], &r->min)) {
+  if (n > 3) {
+    return 0;
+  }
+  if (!parse_double(field[0], &r->min, &w)) {
+    snprintf(msg, sizeof msg, "MIN '%.20s' is %s", field[0], w);
+    *why = msg;
     return 0;
   }
   r->max = r->min;
   r->count = 1;
   r->parts = n;
-  if ((n >= 2 && !parse_double(field[1], &r->max)) || (n == 3 && !parse_int(field[2], &r->count))) {
+  if (n >= 2 && !parse_double(field[1], &r->max, &w)) {
+    snprintf(msg, sizeof msg, "MAX '%.20s' is %s", field[1], w);
+    *why = msg;
+    return 0;
+  }
+  if (n == 3 && !parse_int(field[2], &r->count)) {
+    snprintf(msg, sizeof msg, "COUNT '%.20s' is not an integer", field[2]);
+    *why = msg;
     return 0;
   }
   if (!(r->min > 0)) {
@@ -136,8 +157,8 @@ static int store(cli_spec *spec, cli_opt *o, const char *val)
   const char *why = "not a finite number";
   switch (o->kind) {
   case OPT_DOUBLE:
-    if (!parse_double(val, o->dst)) {
-      return cli_bad(spec, o->name, "'%s' is not a finite number", val);
+    if (!parse_double(val, o->dst, &why)) {
+      return cli_bad(spec, o->name, "'%s' is %s", val, why);
     }
     break;
   case OPT_INT:
