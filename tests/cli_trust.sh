@@ -97,7 +97,10 @@ refused "--resume a link" 'link.h5: is a symbolic link' $TO $BIN run --resume "$
 expect "a regular -o is written" 0 $TO $BIN run "$D/s.ini" -o "$D/ok.h5" $SHORT
 [ -s "$D/ok.h5" ] && [ -s "$D/ok.xmf" ] && ok "ok.h5 and ok.xmf written" || bad "regular output" "$(ls "$D")"
 ln -s ok.h5 "$D/okl.h5"
-expect "--force writes through a link to a regular file" 0 $TO $BIN run "$D/s.ini" -o "$D/okl.h5" --force $SHORT
+cp "$D/ok.h5" "$TMPD/ok.copy"
+expect "--force accepts a link to a regular file" 0 $TO $BIN run "$D/s.ini" -o "$D/okl.h5" --force $SHORT
+# the new file is renamed over the link itself: its target is left alone
+[ -f "$D/okl.h5" ] && [ ! -L "$D/okl.h5" ] && cmp -s "$D/ok.h5" "$TMPD/ok.copy" && ok "the link replaced, its target kept" || bad "--force link" "$(ls -l "$D/okl.h5")"
 cmp -s "$D/s.ini" "$TMPD/s.orig" && ok "scene intact after all" || bad "scene" "changed"
 
 # ---- defect 5: a second writer of any command is refused --------------------

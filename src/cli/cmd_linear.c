@@ -192,7 +192,7 @@ int whirl_cmd_linear(int argc, char **argv)
   opts[CLI_PROBLEM_NOPTS + 6] =
       (cli_opt){"--force", NULL, "-", "",
                 "--shape even if it needs more than 8 GiB of memory or writes more than 16 GiB, "
-                "or -o through a symbolic link",
+                "or accept an -o that is a symbolic link",
                 OPT_FLAG, &a.force, 0};
   cli_spec spec = {"linear", "whirl linear [options]",
                    "The seed paper's linear model (Machin equation, resistive-force drag), "

@@ -212,7 +212,7 @@ int whirl_cmd_run(int argc, char **argv)
        0},
       {"--force", NULL, "-", "",
        "run even if it needs more than 8 GiB of memory or writes more than 16 GiB, or "
-       "write through a symbolic link", OPT_FLAG,
+       "accept an output that is a symbolic link", OPT_FLAG,
        &force, 0},
   };
   cli_spec spec = {"run", "whirl run [SCENE] [-o OUT.h5] [--set SECTION.KEY=VALUE ...]",
