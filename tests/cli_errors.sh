@@ -11,10 +11,19 @@ case $BIN in /*) ABS=$BIN ;; *) ABS=$PWD/$BIN ;; esac
 cd "$TMPD" || exit 1
 expect "resume of a missing file refused" 2 "$ABS" run --resume nope.h5
 cd "$OLDPWD" || exit 1
-grep_err "says why" '^whirl run: nope\.h5: not a whirl rod run to resume: nope\.h5: cannot open: No such file or directory$'
-[ "$(grep -o 'not a whirl rod run' "$ERR" | wc -l)" -eq 1 ] && ok "said once" || bad "said once" "$(cat "$ERR")"
+grep_err "says why" '^whirl run: --resume nope\.h5: no such file$'
+[ "$(grep -o 'no such file' "$ERR" | wc -l)" -eq 1 ] && ok "said once" || bad "said once" "$(cat "$ERR")"
 [ "$(wc -l <"$ERR")" -eq 1 ] && ok "one line" || bad "one line" "$(cat "$ERR")"
 [ ! -e "$TMPD/nope.h5" ] && ok "nothing written" || bad "nothing written" "nope.h5 created"
+
+# --resume of a file that exists but is not HDF5: the reader's message is
+# wrapped once, not formatted into itself
+printf 'not hdf5\n' >"$TMPD/junk.h5"
+cp "$TMPD/junk.h5" "$TMPD/junk.copy"
+expect "resume of a non-HDF5 file refused" 2 $BIN run --resume "$TMPD/junk.h5"
+[ "$(grep -o 'not a whirl rod run' "$ERR" | wc -l)" -eq 1 ] && ok "non-HDF5: said once" || bad "non-HDF5: said once" "$(cat "$ERR")"
+[ "$(wc -l <"$ERR")" -eq 1 ] && ok "non-HDF5: one line" || bad "non-HDF5: one line" "$(cat "$ERR")"
+cmp -s "$TMPD/junk.h5" "$TMPD/junk.copy" && ok "non-HDF5: file unchanged" || bad "non-HDF5: file unchanged" "changed"
 
 # a run stopped by SIGINT whose output directory was removed meanwhile: the
 # stop (exit 130, "stopped at") stays first, the failure to close follows

@@ -93,6 +93,19 @@ int whirl_scene_read_file(const char *path, size_t cap, char **text, size_t *len
  * the range of normal doubles.  NULL if fine (*x set), else why not. */
 const char *whirl_scene_number(const char *s, double *x);
 
+/* An integer: an optional sign and decimal digits, nothing else, within
+ * int.  1 if fine (*v set), else 0. */
+int whirl_scene_integer(const char *s, int *v);
+
+/* A range of Sperm numbers (or any log-spaced values) as the commands'
+ * --sp takes it: MIN:MAX:COUNT with 0 < MIN <= MAX and 1 <= COUNT <= 1e7,
+ * MIN:MAX (parts = 2, COUNT 1) or one value X (parts = 1).  NULL if fine,
+ * else why not (thread-local text, valid until the next call). */
+const char *whirl_scene_range(const char *s, double *min, double *max, int *count, int *parts);
+
+/* Value i of the range: min * (max/min)^(i/(count-1)), exactly max last. */
+double whirl_scene_range_value(double min, double max, int count, int i);
+
 /* Apply one "section.key=value" override; origin/index name it in errors. */
 int whirl_scene_set(whirl_scene *sc, const char *assignment, const char *origin, int index);
 

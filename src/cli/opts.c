@@ -34,93 +34,19 @@ static int parse_double(const char *s, double *v, const char **why)
 }
 
 /* Decimal digits with an optional sign, nothing else. */
-static int parse_int(const char *s, int *v)
-{
-  char *end;
-  const char *d = s + (*s == '+' || *s == '-');
-  if (*d < '0' || *d > '9') {
-    return 0;
-  }
-  errno = 0;
-  long l = strtol(s, &end, 10);
-  if (end == s || *end != '\0' || errno == ERANGE || l < INT_MIN || l > INT_MAX) {
-    return 0;
-  }
-  *v = (int)l;
-  return 1;
-}
+static int parse_int(const char *s, int *v) { return whirl_scene_integer(s, v); }
 
-/* MIN:MAX:COUNT with 0 < MIN <= MAX, COUNT >= 1; "X" and "MIN:MAX" too. */
+/* MIN:MAX:COUNT, MIN:MAX or X (whirl_scene_range: the library's rule, shared
+ * with the bindings). */
 static int parse_range(const char *s, cli_range *r, const char **why)
 {
-  char buf[256], *field[4];
-  int n = 0;
-  if (strlen(s) >= sizeof buf) {
-    *why = "too long";
-    return 0;
-  }
-  strcpy(buf, s);
-  for (char *p = buf; n < 4; n++) {
-    field[n] = p;
-    p = strchr(p, ':');
-    if (p == NULL) {
-      n++;
-      break;
-    }
-    *p++ = '\0';
-  }
-  static char msg[128];
-  const char *w = NULL;
-  *why = "expected MIN:MAX:COUNT (or MIN:MAX, or one value)";
-  if (n > 3) {
-    return 0;
-  }
-  if (!parse_double(field[0], &r->min, &w)) {
-    snprintf(msg, sizeof msg, "MIN '%.20s' is %s", field[0], w);
-    *why = msg;
-    return 0;
-  }
-  r->max = r->min;
-  r->count = 1;
-  r->parts = n;
-  if (n >= 2 && !parse_double(field[1], &r->max, &w)) {
-    snprintf(msg, sizeof msg, "MAX '%.20s' is %s", field[1], w);
-    *why = msg;
-    return 0;
-  }
-  if (n == 3 && !parse_int(field[2], &r->count)) {
-    snprintf(msg, sizeof msg, "COUNT '%.20s' is not an integer", field[2]);
-    *why = msg;
-    return 0;
-  }
-  if (!(r->min > 0)) {
-    *why = "MIN must be > 0 (the values are log-spaced)";
-    return 0;
-  }
-  if (!(r->max >= r->min)) {
-    *why = "MAX must not be below MIN";
-    return 0;
-  }
-  if (r->count < 1 || r->count > 10000000) {
-    *why = "COUNT must be between 1 and 1e7";
-    return 0;
-  }
-  if (n == 3 && r->count == 1 && r->max != r->min) {
-    *why = "COUNT = 1 needs MIN = MAX";
-    return 0;
-  }
-  return 1;
+  *why = whirl_scene_range(s, &r->min, &r->max, &r->count, &r->parts);
+  return *why == NULL;
 }
 
 double cli_range_value(const cli_range *r, int i)
 {
-  if (r->count <= 1) {
-    return r->min;
-  }
-  if (i == r->count - 1) {
-    return r->max;
-  }
-  return r->min * pow(r->max / r->min, (double)i / (r->count - 1));
+  return whirl_scene_range_value(r->min, r->max, r->count, i);
 }
 
 static void print_help(const cli_spec *spec)

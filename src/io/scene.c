@@ -14,6 +14,7 @@
 #include <fcntl.h>
 #include <float.h>
 #include <ini.h>
+#include <limits.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -332,6 +333,91 @@ const char *whirl_scene_number(const char *s, double *x)
               : "not a number";
   }
   return why;
+}
+
+int whirl_scene_integer(const char *s, int *v)
+{
+  char *end;
+  const char *d = s + (*s == '+' || *s == '-');
+  if (*d < '0' || *d > '9') {
+    return 0;
+  }
+  errno = 0;
+  long l = strtol(s, &end, 10);
+  if (end == s || *end != '\0' || errno == ERANGE || l < INT_MIN || l > INT_MAX) {
+    return 0;
+  }
+  *v = (int)l;
+  return 1;
+}
+
+/* Splits s at ':' into at most four fields of buf; returns their number. */
+static int range_fields(char *buf, char **field)
+{
+  int n = 0;
+  for (char *p = buf; n < 4; n++) {
+    field[n] = p;
+    p = strchr(p, ':');
+    if (p == NULL) {
+      return n + 1;
+    }
+    *p++ = '\0';
+  }
+  return n;
+}
+
+const char *whirl_scene_range(const char *s, double *min, double *max, int *count, int *parts)
+{
+  static _Thread_local char msg[128];
+  char buf[256], *field[4];
+  const char *w = NULL;
+  if (strlen(s) >= sizeof buf) {
+    return "too long";
+  }
+  strcpy(buf, s);
+  const int n = range_fields(buf, field);
+  if (n > 3) {
+    return "expected MIN:MAX:COUNT (or MIN:MAX, or one value)";
+  }
+  if ((w = whirl_scene_number(field[0], min)) != NULL) {
+    snprintf(msg, sizeof msg, "MIN '%.20s' is %s", field[0], w);
+    return msg;
+  }
+  *max = *min;
+  *count = 1;
+  *parts = n;
+  if (n >= 2 && (w = whirl_scene_number(field[1], max)) != NULL) {
+    snprintf(msg, sizeof msg, "MAX '%.20s' is %s", field[1], w);
+    return msg;
+  }
+  if (n == 3 && !whirl_scene_integer(field[2], count)) {
+    snprintf(msg, sizeof msg, "COUNT '%.20s' is not an integer", field[2]);
+    return msg;
+  }
+  if (!(*min > 0)) {
+    return "MIN must be > 0 (the values are log-spaced)";
+  }
+  if (!(*max >= *min)) {
+    return "MAX must not be below MIN";
+  }
+  if (*count < 1 || *count > 10000000) {
+    return "COUNT must be between 1 and 1e7";
+  }
+  if (n == 3 && *count == 1 && *max != *min) {
+    return "COUNT = 1 needs MIN = MAX";
+  }
+  return NULL;
+}
+
+double whirl_scene_range_value(double min, double max, int count, int i)
+{
+  if (count <= 1) {
+    return min;
+  }
+  if (i == count - 1) {
+    return max;
+  }
+  return min * pow(max / min, (double)i / (count - 1));
 }
 
 /* 0: ok, 1: not an integer, 2: does not fit in a long.  Plain decimal

@@ -98,6 +98,9 @@ def _load():
                                                   ctypes.c_int, ctypes.c_int,
                                                   ctypes.POINTER(_D), _I]),
         "whirl_api_free": (None, [ctypes.c_void_p]),
+        "whirl_scene_range": (ctypes.c_char_p, [ctypes.c_char_p, _D, _D, _I, _I]),
+        "whirl_scene_range_value": (ctypes.c_double, [ctypes.c_double, ctypes.c_double,
+                                                      ctypes.c_int, ctypes.c_int]),
         "whirl_api_run": (ctypes.c_int, [ctypes.c_char_p, ctypes.c_char_p,
                                          ctypes.POINTER(ctypes.c_char_p), ctypes.c_int,
                                          ctypes.c_int, ctypes.c_char_p, _D]),
@@ -149,40 +152,25 @@ def _problem(psi, slenderness, drag_ratio, eccentricity, segments=100, no_twist=
 
 
 def _parse_range(text):
-    """MIN:MAX:COUNT, MIN:MAX or X as the commands read --sp: (min, max,
-    count, parts)."""
-    why = "expected MIN:MAX:COUNT (or MIN:MAX, or one value)"
-    f = text.split(":")
-    try:
-        if len(f) > 3:
-            raise ValueError
-        lo = float(f[0])
-        hi = float(f[1]) if len(f) >= 2 else lo
-        count = int(f[2]) if len(f) == 3 else 1
-        if not (math.isfinite(lo) and math.isfinite(hi)):
-            raise ValueError
-    except ValueError:
-        raise Error("sp: '%s': %s" % (text, why)) from None
-    if not lo > 0:
-        why = "MIN must be > 0 (the values are log-spaced)"
-    elif not hi >= lo:
-        why = "MAX must not be below MIN"
-    elif count < 1 or count > 10000000:
-        why = "COUNT must be between 1 and 1e7"
-    elif len(f) == 3 and count == 1 and hi != lo:
-        why = "COUNT = 1 needs MIN = MAX"
-    else:
-        return lo, hi, count, len(f)
-    raise Error("sp: '%s': %s" % (text, why))
+    """MIN:MAX:COUNT, MIN:MAX or X as the commands read --sp (the library's
+    whirl_scene_range: the same rule and message): (min, max, count, parts)."""
+    lo, hi = ctypes.c_double(), ctypes.c_double()
+    count, parts = ctypes.c_int(), ctypes.c_int()
+    why = _lib.whirl_scene_range(str(text).encode(), ctypes.byref(lo), ctypes.byref(hi),
+                                 ctypes.byref(count), ctypes.byref(parts))
+    if why is not None:
+        raise Error("sp: '%s': %s" % (text, why.decode(errors="replace")))
+    return lo.value, hi.value, count.value, parts.value
 
 
 def sp_values(lo, hi, count):
     """COUNT log-spaced values from lo to hi, exactly those of the commands'
-    --sp lo:hi:COUNT (the same floating-point operations)."""
+    --sp lo:hi:COUNT (whirl_scene_range_value)."""
+    count = int(count)
     if count <= 1:
-        return np.array([lo], dtype=float)
-    v = [lo * math.pow(hi / lo, i / (count - 1)) for i in range(count - 1)] + [hi]
-    return np.array(v, dtype=float)
+        return np.array([float(lo)], dtype=float)
+    return np.array([_lib.whirl_scene_range_value(float(lo), float(hi), count, i)
+                     for i in range(count)], dtype=float)
 
 
 def _sp_array(sp, name="sp"):
