@@ -21,7 +21,8 @@ whirl_band *whirl_band_alloc(int n, int kl, int ku)
   m->ldab = 2 * kl + ku + 1;
   m->ab = calloc((size_t)m->ldab * (size_t)n, sizeof *m->ab);
   m->ipiv = calloc((size_t)n, sizeof *m->ipiv);
-  if (m->ab == NULL || m->ipiv == NULL) {
+  m->rdiag = calloc((size_t)n, sizeof *m->rdiag);
+  if (m->ab == NULL || m->ipiv == NULL || m->rdiag == NULL) {
     whirl_band_free(m);
     return NULL;
   }
@@ -33,6 +34,7 @@ void whirl_band_free(whirl_band *m)
   if (m != NULL) {
     free(m->ab);
     free(m->ipiv);
+    free(m->rdiag);
     free(m);
   }
 }
@@ -42,23 +44,202 @@ void whirl_band_zero(whirl_band *m)
   memset(m->ab, 0, (size_t)m->ldab * (size_t)m->n * sizeof *m->ab);
 }
 
+/* The LU factorisation below is LAPACK's unblocked dgbtf2 (reference
+ * LAPACK 3.11, which dgbtrf itself runs for kl < 32) written out in C: the
+ * same storage, the same pivots (the first largest |a| in the column, ipiv
+ * 1-based as LAPACK's), the same operations in the same order, so the
+ * factors are dgbtrf's to the bit (tests/test_band.c) and LAPACK's routines
+ * (dgbtrs, dgbcon) accept them.  The solve applies them as dgbtrs does but
+ * with U by rows and the reciprocals of its diagonal (kept at factorisation):
+ * its results differ from dgbtrs's by rounding only.  What differs is cost:
+ * reference BLAS does the column updates by one dger/dswap/dscal call per
+ * column and the triangular solve by dtbsv, call overhead bound at the rod's
+ * bandwidths (kl = ku = 10, 14), and dtbsv's column sweep waits on a
+ * division and a store-to-load round trip per row; here the loops are
+ * inline, of fixed length for those two bandwidths, and the solve's chain
+ * from one unknown to the next is a multiply and an add (docs/design.md,
+ * "Performance (the rod)"). */
+
+/* a and the multipliers are different columns of one array: tell GCC so
+ * (restrict cannot, both pointers being based on ab) that it may vectorise */
+#if defined(__GNUC__) && !defined(__clang__)
+#define IVDEP _Pragma("GCC ivdep")
+#else
+#define IVDEP
+#endif
+
+/* dgbtf2: returns LAPACK's info (0, or the first j, 1-based, with a zero
+ * pivot; the factorisation is completed regardless). */
+static inline __attribute__((always_inline)) int band_lu(int n, const int kl, const int ku,
+                                                         double *restrict ab, int ldab,
+                                                         int *restrict ipiv,
+                                                         double *restrict rdiag)
+{
+  const int kv = ku + kl, ld1 = ldab - 1;
+  int info = 0, ju = 0;
+  /* the fill-in rows above the band: zero (the caller need not) */
+  for (int j = ku + 1; j < kv && j < n; j++) {
+    for (int i = kv - j; i < kl; i++) {
+      ab[i + (long)j * ldab] = 0;
+    }
+  }
+  for (int j = 0; j < n; j++) {
+    double *restrict col = ab + (long)j * ldab + kv; /* col[0] is a(j, j) */
+    if (j + kv < n) {
+      double *f = ab + (long)(j + kv) * ldab;
+      for (int i = 0; i < kl; i++) {
+        f[i] = 0;
+      }
+    }
+    const int km = kl < n - 1 - j ? kl : n - 1 - j;
+    int jp = 0;
+    double amax = fabs(col[0]);
+    for (int i = 1; i <= km; i++) {
+      if (fabs(col[i]) > amax) {
+        amax = fabs(col[i]);
+        jp = i;
+      }
+    }
+    ipiv[j] = jp + j + 1;
+    rdiag[j] = 1 / col[jp]; /* the pivot, u(j, j) after the swap (inf if 0) */
+    if (col[jp] == 0) {
+      if (info == 0) {
+        info = j + 1;
+      }
+      continue;
+    }
+    const int jr = j + ku + jp < n - 1 ? j + ku + jp : n - 1;
+    ju = ju > jr ? ju : jr;
+    if (jp != 0) {
+      /* rows j and j + jp over columns j..ju: stride ldab - 1 */
+      for (int c = 0; c <= ju - j; c++) {
+        const double t = col[jp + (long)c * ld1];
+        col[jp + (long)c * ld1] = col[(long)c * ld1];
+        col[(long)c * ld1] = t;
+      }
+    }
+    if (km > 0) {
+      const double r = rdiag[j];
+      for (int i = 1; i <= km; i++) {
+        col[i] *= r;
+      }
+      for (int c = 1; c <= ju - j; c++) {
+        double *restrict a = col + (long)c * ld1; /* a[0] is a(j, j + c) */
+        const double y = a[0];
+        if (y == 0) {
+          continue;
+        }
+        if (km == kl) { /* all but the last kl columns: a constant length */
+          IVDEP
+          for (int i = 1; i <= kl; i++) {
+            a[i] -= col[i] * y;
+          }
+        } else {
+          for (int i = 1; i <= km; i++) {
+            a[i] -= col[i] * y;
+          }
+        }
+      }
+    }
+  }
+  return info;
+}
+
+/* dgbtrs, one right-hand side, no transpose, with U by rows. */
+static inline __attribute__((always_inline)) void band_lu_solve(int n, const int kl,
+                                                                const int ku,
+                                                                const double *restrict ab,
+                                                                int ldab,
+                                                                const int *restrict ipiv,
+                                                                const double *restrict rdiag,
+                                                                double *restrict b)
+{
+  const int kv = kl + ku, ld1 = ldab - 1;
+  if (n <= 0) {
+    return;
+  }
+  /* L: the interchanges and column updates of dgbtrs in its order; b[j]
+   * rides in a register from one column to the next */
+  double y = b[0];
+  for (int j = 0; j < n - 1; j++) {
+    const int l = ipiv[j] - 1;
+    if (l != j) {
+      const double t = b[l];
+      b[l] = y;
+      y = t;
+    }
+    b[j] = y;
+    double next = b[j + 1];
+    if (y != 0 && kl > 0) {
+      const double *restrict lc = ab + (long)j * ldab + kv + 1;
+      double *restrict bj = b + j + 1;
+      next -= lc[0] * y;
+      if (j + kl < n) { /* all but the last kl columns: a constant length */
+        for (int i = 1; i < kl; i++) {
+          bj[i] -= lc[i] * y;
+        }
+      } else {
+        for (int i = 1; i < n - 1 - j; i++) {
+          bj[i] -= lc[i] * y;
+        }
+      }
+    }
+    y = next;
+  }
+  b[n - 1] = y;
+  /* U, kv superdiagonals, by rows: x_i = (b_i - sum_k u(i, i+k) x_{i+k}) /
+   * u(i, i), u(i, i+k) at stride ldab - 1; x_{i+1} enters last */
+  for (int i = n - 1; i >= 0; i--) {
+    const double *restrict ur = ab + (long)i * ldab + kv; /* ur[k ld1]: u(i, i+k) */
+    const double *restrict xr = b + i;
+    double s0 = b[i], s1 = 0;
+    if (i + kv < n) {
+      int k = kv;
+      for (; k >= 3; k -= 2) {
+        s0 -= ur[(long)k * ld1] * xr[k];
+        s1 += ur[(long)(k - 1) * ld1] * xr[k - 1];
+      }
+      if (k == 2) {
+        s1 += ur[2L * ld1] * xr[2];
+      }
+      s0 -= s1;
+      if (kv > 0) {
+        s0 -= ur[ld1] * xr[1];
+      }
+    } else {
+      for (int k = n - 1 - i; k >= 1; k--) {
+        s0 -= ur[(long)k * ld1] * xr[k];
+      }
+    }
+    b[i] = s0 * rdiag[i];
+  }
+}
+
 int whirl_band_factor(whirl_band *m)
 {
-  lapack_int info = LAPACKE_dgbtrf_work(LAPACK_COL_MAJOR, m->n, m->n, m->kl, m->ku, m->ab,
-                                        m->ldab, m->ipiv);
+  int info;
+  /* the rod's bandwidths (whirl_rod_bandwidth) with constant loop bounds */
+  if (m->kl == 10 && m->ku == 10) {
+    info = band_lu(m->n, 10, 10, m->ab, m->ldab, m->ipiv, m->rdiag);
+  } else if (m->kl == 14 && m->ku == 14) {
+    info = band_lu(m->n, 14, 14, m->ab, m->ldab, m->ipiv, m->rdiag);
+  } else {
+    info = band_lu(m->n, m->kl, m->ku, m->ab, m->ldab, m->ipiv, m->rdiag);
+  }
   if (info != 0) {
-    WHIRL_FAIL(WHIRL_ENUMERIC, "banded LU: %s (info %d)",
-               info > 0 ? "singular matrix" : "bad argument", (int)info);
+    WHIRL_FAIL(WHIRL_ENUMERIC, "banded LU: singular matrix (info %d)", info);
   }
   return WHIRL_OK;
 }
 
 int whirl_band_solve(whirl_band *m, double *b)
 {
-  lapack_int info = LAPACKE_dgbtrs_work(LAPACK_COL_MAJOR, 'N', m->n, m->kl, m->ku, 1, m->ab,
-                                        m->ldab, m->ipiv, b, m->n);
-  if (info != 0) {
-    WHIRL_FAIL(WHIRL_ENUMERIC, "banded solve: bad argument %d", (int)-info);
+  if (m->kl == 10 && m->ku == 10) {
+    band_lu_solve(m->n, 10, 10, m->ab, m->ldab, m->ipiv, m->rdiag, b);
+  } else if (m->kl == 14 && m->ku == 14) {
+    band_lu_solve(m->n, 14, 14, m->ab, m->ldab, m->ipiv, m->rdiag, b);
+  } else {
+    band_lu_solve(m->n, m->kl, m->ku, m->ab, m->ldab, m->ipiv, m->rdiag, b);
   }
   return WHIRL_OK;
 }
