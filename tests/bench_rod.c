@@ -1,17 +1,20 @@
 /* bench_rod.c: cost of the nonlinear rod (make bench).  Prints figures,
- * asserts nothing.  Targets (issue 3): a steady state at Sp = 100, psi = 15,
- * N = 100 under 2 ms; a 100-point sweep 0.1..1e4 under 0.2 s; a run from
- * rest to steady within 1e-6 at Sp = 1000, N = 100 under 1 s; cost per step
- * against N with a fitted exponent <= 1.2. */
+ * asserts nothing.  Columns: bench, case, value, unit, target (issue "Speed
+ * toward the physical limit"; "-" if none) and x_LU, the value as a multiple
+ * of the LU yardstick: one banded LU factorisation + solve of the N = 100
+ * rod's size and bandwidth (n = 400, kl = ku = 10), timed in the same run,
+ * so that the figures compare across machines. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
 
+#include "whirl/band.h"
 #include "whirl/bordered.h"
 #include "whirl/continuation.h"
 #include "whirl/dynamics.h"
+#include "whirl/error.h"
 #include "whirl/params.h"
 #include "whirl/steady.h"
 #include "whirl/torque.h"
@@ -23,13 +26,13 @@ static double now(void)
   return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
-static const double PSI = 15 * M_PI / 180;
-
-static int twist = 0; /* benchmarks with twist: C = 2/3, zeta = (a/L)^2 (ln(L/a) + 1/2) */
+static int twist = 0;
+static double psi_deg = 15; /* benchmarks with twist: C = 2/3, zeta = (a/L)^2 (ln(L/a) + 1/2) */
 
 static whirl_rod_params params(int n)
 {
-  return (whirl_rod_params){n, twist, whirl_drag_ratio_slender(100), PSI, 0, 2.0 / 3.0,
+  return (whirl_rod_params){n, twist, whirl_drag_ratio_slender(100), psi_deg * M_PI / 180, 0,
+                            2.0 / 3.0,
                             (log(100.0) + 0.5) / 1e4};
 }
 
@@ -69,13 +72,14 @@ static double sweep(int reps)
 }
 
 /* A run from rest (rate ramped over 0.01 tau) until steady to tol. */
-static double run_from_rest(int n, double sp, double t_end, double tol, whirl_dyn_stats *s)
+static double run_from_rest_ramp(int n, double sp, double ramp, double t_end, double tol,
+                                 whirl_dyn_stats *s)
 {
   whirl_rod_params p = params(n);
   whirl_rod *rod = whirl_rod_alloc(&p);
   double *y = malloc((size_t)whirl_rod_size(rod) * sizeof *y);
   whirl_rod_straight(rod, y);
-  whirl_dyn_config c = {.sp = sp, .nsched = 2, .sched_t = {0, 0.01}, .sched_f = {0, 1},
+  whirl_dyn_config c = {.sp = sp, .nsched = 2, .sched_t = {0, ramp}, .sched_f = {0, 1},
                         .t_end = t_end, .interval = 0.02, .rtol = 1e-6, .atol = 1e-9,
                         .steady_tol = tol};
   const double t0 = now();
@@ -84,6 +88,11 @@ static double run_from_rest(int n, double sp, double t_end, double tol, whirl_dy
   whirl_rod_free(rod);
   free(y);
   return t;
+}
+
+static double run_from_rest(int n, double sp, double t_end, double tol, whirl_dyn_stats *s)
+{
+  return run_from_rest_ramp(n, sp, 0.01, t_end, tol, s);
 }
 
 static double continuation(void)
@@ -182,24 +191,122 @@ static void ida_step_costs(double *speed, double *torque, long *ns, long *nt)
   whirl_steady_free(b);
 }
 
+/* The yardstick: best of reps of one factorisation + solve, n = 400,
+ * kl = ku = 10 (the N = 100 rod without twist), a fixed random band. */
+static double lu_yardstick(int reps)
+{
+  const int n = 400, k = 10;
+  whirl_band *m = whirl_band_alloc(n, k, k), *a = whirl_band_alloc(n, k, k);
+  double *b = malloc((size_t)n * sizeof *b);
+  unsigned long r = 12345;
+  for (int j = 0; j < n; j++) {
+    for (int i = j - k; i <= j + k; i++) {
+      if (i >= 0 && i < n) {
+        r = r * 6364136223846793005UL + 1442695040888963407UL;
+        *whirl_band_at(a, i, j) = (double)(r >> 11) / 9007199254740992.0 - 0.5;
+      }
+    }
+  }
+  double best = HUGE_VAL;
+  for (int q = 0; q < reps; q++) {
+    memcpy(m->ab, a->ab, (size_t)a->ldab * (size_t)n * sizeof *a->ab);
+    for (int i = 0; i < n; i++) {
+      b[i] = 1;
+    }
+    const double t0 = now();
+    whirl_band_factor(m);
+    whirl_band_solve(m, b);
+    best = fmin(best, now() - t0);
+  }
+  whirl_band_free(m);
+  whirl_band_free(a);
+  free(b);
+  return best;
+}
+
+static double lu_s; /* the yardstick [s] */
+
+/* One row; value in unit (ms, s, us or a count: "-"), its target (NAN: none). */
+static void row(const char *bench, const char *cas, double value, const char *unit, double target)
+{
+  const double scale = strcmp(unit, "ms") == 0 ? 1e-3
+                       : strcmp(unit, "s") == 0 ? 1
+                       : strcmp(unit, "us") == 0 ? 1e-6
+                                                 : (double)NAN;
+  char tg[32] = "-", xl[32] = "-";
+  if (isfinite(target)) {
+    snprintf(tg, sizeof tg, "%.4g", target);
+  }
+  if (isfinite(scale)) {
+    snprintf(xl, sizeof xl, "%.1f", value * scale / lu_s);
+  }
+  printf("%s\t%s\t%.4g\t%s\t%s\t%s\n", bench, cas, value, unit, tg, xl);
+  fflush(stdout);
+}
+
+/* Newton at fine N and a steep clamp: whirl_steady_goto to Sp = 1e5 / 1.25
+ * (from the straight rod, by its own steps), then one Newton solve from
+ * there to 1e5.  Returns that solve's iterations, -1 if either failed; wall
+ * time of both into *wall. */
+static int newton_fine(int n, double psi, double *wall)
+{
+  const double keep = psi_deg;
+  psi_deg = psi;
+  whirl_rod_params p = params(n);
+  psi_deg = keep;
+  whirl_steady *st = whirl_steady_alloc(&p);
+  int it = -1;
+  const double t0 = now();
+  if (st != NULL && whirl_steady_goto(st, 1e5 / 1.25) == WHIRL_OK) {
+    const int before = whirl_steady_stats(st).iterations;
+    if (whirl_steady_goto(st, 1e5) == WHIRL_OK) {
+      it = whirl_steady_stats(st).iterations - before;
+    }
+  }
+  *wall = now() - t0;
+  whirl_steady_free(st);
+  return it;
+}
+
 int main(void)
 {
-  printf("bench\tcase\tvalue\tunit\n");
-  printf("rod_steady_from_neighbour\tSp=100,psi=15,N=100\t%.3f\tms\n", 1e3 * steady_once(0, 5));
-  printf("rod_steady_from_straight\tSp=100,psi=15,N=100\t%.3f\tms\n", 1e3 * steady_once(1, 5));
-  printf("rod_sweep_100\tSp=0.1..1e4,N=100\t%.3f\ts\n", sweep(3));
+  lu_s = lu_yardstick(2000);
+  printf("bench\tcase\tvalue\tunit\ttarget\tx_LU\n");
+  row("lu_yardstick", "n=400,kl=ku=10", 1e6 * lu_s, "us", NAN);
+  row("rod_steady_from_neighbour", "Sp=80->100,psi=15,N=100", 1e3 * steady_once(0, 5), "ms", 0.2);
+  row("rod_steady_from_straight", "Sp=100,psi=15,N=100", 1e3 * steady_once(1, 5), "ms", 0.6);
+  row("rod_sweep_100", "Sp=0.1..1e4,N=100", 1e3 * sweep(3), "ms", 30);
+  row("rod_continuation", "Sp=0.1..1e4,N=100", 1e3 * continuation(), "ms", 50);
   whirl_dyn_stats s;
-  const double t = run_from_rest(100, 1000, 10, 1e-6, &s);
-  printf("rod_run_from_rest\tSp=1000,N=100,steady 1e-6\t%.3f\ts\n", t);
-  printf("rod_run_from_rest_steps\tSp=1000,N=100\t%ld\tsteps\n", s.dae.steps);
-  printf("rod_run_from_rest_t_final\tSp=1000,N=100\t%.3f\ttau\n", s.t_final);
+  double t = run_from_rest(100, 1000, 10, 1e-6, &s);
+  row("rod_run_from_rest", "Sp=1000,N=100,steady 1e-6", t, "s", 0.25);
+  row("rod_run_from_rest_steps", "Sp=1000,N=100", (double)s.dae.steps, "-", NAN);
+  row("rod_run_from_rest_t_final", "Sp=1000,N=100 [tau]", s.t_final, "-", NAN);
+  row("rod_run_from_rest_per_step", "Sp=1000,N=100", 1e6 * t / (double)s.dae.steps, "us", NAN);
+  /* scenes/rod-experiment.ini: 1 rpm (Sp = 79.7), the rate ramped over
+   * 10 s = 10/761 tau, steady to 1e-6 */
+  t = run_from_rest_ramp(100, 79.7, 10.0 / 761, 10, 1e-6, &s);
+  row("rod_experiment_from_rest", "Sp=79.7,N=100,steady 1e-6", t, "s", 0.03);
+  row("rod_experiment_from_rest_steps", "Sp=79.7,N=100", (double)s.dae.steps, "-", NAN);
+  const int fine[3] = {800, 1600, 3200};
+  for (int k = 0; k < 3; k++) {
+    double w;
+    char cas[96];
+    snprintf(cas, sizeof cas, "N=%d,psi=75,Sp=8e4->1e5 (-1: failed)", fine[k]);
+    const int it = newton_fine(fine[k], 75, &w);
+    row("rod_newton_fine_iterations", cas, it, "-", 8);
+    snprintf(cas, sizeof cas, "N=%d,psi=75,Sp=0->8e4->1e5", fine[k]);
+    row("rod_newton_fine_wall", cas, w, "s", NAN);
+  }
   /* cost per step against N: a fixed stretch of simulated time */
   const int ns[7] = {25, 50, 100, 200, 400, 800, 1600};
   double lx[7], ly[7];
   for (int k = 0; k < 7; k++) {
     const double w = run_from_rest(ns[k], 100, 0.05, 0, &s);
     const double per = w / (double)s.dae.steps;
-    printf("rod_cost_per_step\tN=%d\t%.2f\tus\n", ns[k], 1e6 * per);
+    char cas[32];
+    snprintf(cas, sizeof cas, "N=%d", ns[k]);
+    row("rod_cost_per_step", cas, 1e6 * per, "us", NAN);
     lx[k] = log((double)ns[k]);
     ly[k] = log(per);
   }
@@ -212,23 +319,27 @@ int main(void)
     sxy += (lx[k] - mx) * (ly[k] - my);
     sxx += (lx[k] - mx) * (lx[k] - mx);
   }
-  printf("rod_cost_per_step_exponent\tN=25..1600\t%.3f\t-\n", sxy / sxx);
-  printf("rod_continuation\tSp=0.1..1e4,N=100\t%.3f\ts\n", continuation());
+  row("rod_cost_per_step_exponent", "N=25..1600", sxy / sxx, "-", 1.05);
   double cs, ct;
   step_costs(&cs, &ct);
-  printf("rod_newton_step_speed\tSp=100,N=100\t%.1f\tus\n", 1e6 * cs);
-  printf("rod_newton_step_torque\tSp=100,N=100\t%.1f\tus\n", 1e6 * ct);
-  printf("rod_torque_over_speed_step\tSp=100,N=100\t%.2f\t-\n", ct / cs);
+  row("rod_newton_step_speed", "Sp=100,N=100", 1e6 * cs, "us", NAN);
+  row("rod_newton_step_torque", "Sp=100,N=100", 1e6 * ct, "us", NAN);
+  row("rod_torque_over_speed_step", "Sp=100,N=100", ct / cs, "-", NAN);
   long ns_, nt_;
   ida_step_costs(&cs, &ct, &ns_, &nt_);
-  printf("rod_ida_step_speed\tSp=90->100,N=100,%ld steps\t%.1f\tus\n", ns_, 1e6 * cs);
-  printf("rod_ida_step_torque\tSp=90->100,N=100,%ld steps\t%.1f\tus\n", nt_, 1e6 * ct);
-  printf("rod_ida_torque_over_speed_step\tSp=90->100,N=100\t%.2f\t-\n", ct / cs);
+  char cas[64];
+  snprintf(cas, sizeof cas, "Sp=90->100,N=100,%ld steps", ns_);
+  row("rod_ida_step_speed", cas, 1e6 * cs, "us", NAN);
+  snprintf(cas, sizeof cas, "Sp=90->100,N=100,%ld steps", nt_);
+  row("rod_ida_step_torque", cas, 1e6 * ct, "us", NAN);
+  row("rod_ida_torque_over_speed_step", "Sp=90->100,N=100", ct / cs, "-", 1.5);
   twist = 1;
-  printf("rod_twist_steady_from_neighbour\tSp=100,psi=15,N=100\t%.3f\tms\n", 1e3 * steady_once(0, 5));
-  printf("rod_twist_sweep_100\tSp=0.1..1e4,N=100\t%.3f\ts\n", sweep(1));
-  const double tt = run_from_rest(100, 1000, 10, 1e-6, &s);
-  printf("rod_twist_continuation\tSp=0.1..1e4,N=100\t%.3f\ts\n", continuation());
-  printf("rod_twist_run_from_rest\tSp=1000,N=100,steady 1e-6\t%.3f\ts\n", tt);
+  row("rod_twist_steady_from_neighbour", "Sp=80->100,psi=15,N=100", 1e3 * steady_once(0, 5), "ms",
+      0.4);
+  row("rod_twist_sweep_100", "Sp=0.1..1e4,N=100", 1e3 * sweep(1), "ms", 60);
+  row("rod_twist_continuation", "Sp=0.1..1e4,N=100", 1e3 * continuation(), "ms", 100);
+  t = run_from_rest(100, 1000, 10, 1e-6, &s);
+  row("rod_twist_run_from_rest", "Sp=1000,N=100,steady 1e-6", t, "s", 0.4);
+  row("rod_twist_run_from_rest_steps", "Sp=1000,N=100", (double)s.dae.steps, "-", NAN);
   return 0;
 }
