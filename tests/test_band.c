@@ -4,11 +4,10 @@
  * References: LAPACK (LAPACKE_dgbtrf, LAPACKE_dgbtrs: not the code under
  * test), the product A x by whirl_band_mult (the unfactored matrix), and
  * hand-made singular matrices whose first zero pivot is known.  whirl's
- * factorisation does LAPACK's operations in LAPACK's order (band.c), so
- * factors and pivots must agree to the bit: any difference, however small,
- * means a different algorithm, and is a failure; the solve rounds
- * differently (by rows), so its solutions agree with dgbtrs's to within
- * the condition number's bound.  Cases: the rod's
+ * factorisation and solve do LAPACK's operations in LAPACK's order (band.c),
+ * so factors and pivots must agree to the bit: any difference, however small,
+ * means a different algorithm, and is a failure (the same for the
+ * solutions against dgbtrs's).  Cases: the rod's
  * bandwidths (10, 14: the specialised paths) and others (the generic one),
  * random entries (pivoting as it comes), a tiny diagonal (pivoting in
  * every column), the rod's saddle-point pattern (zero diagonal in the
@@ -98,25 +97,8 @@ static int compare(int n, int kl, int ku, int kind)
         kind);
   whirl_band_solve(m, x);
   LAPACKE_dgbtrs_work(LAPACK_COL_MAJOR, 'N', n, kl, ku, 1, ref->ab, ref->ldab, ref->ipiv, xr, n);
-  /* whirl's solve rounds differently from dgbtrs's (U by rows, reciprocal
-   * pivots: band.c): both are backward stable, so they differ by at most
-   * ~ 2 cond(A) times a backward error of O(n eps) (n eps <= 1.1e-13 here);
-   * cond by LAPACK's dgbcon (1-norm), the bound 1e-12 cond |x| leaves a
-   * factor ~ 5 for the pivot growth */
-  double anorm1 = 0, rcond = 0, dmax = 0, xmax = 0;
-  for (int j = 0; j < n; j++) {
-    double c = 0;
-    for (int i = j - ku; i <= j + kl; i++) {
-      c += i >= 0 && i < n ? fabs(*whirl_band_at(orig, i, j)) : 0;
-    }
-    anorm1 = fmax(anorm1, c);
-    dmax = fmax(dmax, fabs(x[j] - xr[j]));
-    xmax = fmax(xmax, fabs(xr[j]));
-  }
-  LAPACKE_dgbcon(LAPACK_COL_MAJOR, '1', n, kl, ku, ref->ab, ref->ldab, ref->ipiv, anorm1, &rcond);
-  CHECK(rcond > 0 && dmax <= 1e-12 / rcond * xmax,
-        "n %d kl %d ku %d kind %d: |x - x_dgbtrs| = %.3g, |x| = %.3g, cond %.3g", n, kl, ku, kind,
-        dmax, xmax, 1 / rcond);
+  CHECK(memcmp(x, xr, (size_t)n * sizeof *x) == 0,
+        "n %d kl %d ku %d kind %d: solution differs from dgbtrs's", n, kl, ku, kind);
   /* and it solves A x = b: the normwise backward error of a stable solve,
    * |Ax - b| / (|A| |x|) (infinity norms), is O(n eps g) with g the pivot
    * growth (< 2^kl in theory, a few for random bands); n eps <= 1.1e-13

@@ -4,9 +4,9 @@
  * A matrix with kl sub- and ku super-diagonals is kept as LAPACK wants it
  * for dgbtrf: column-major, leading dimension 2 kl + ku + 1, entry (i, j) at
  * ab[kl + ku + i - j + j ldab].  Cost: a factorisation is O(n kl (kl+ku)),
- * a Jacobian kl + ku + 1 residual evaluations, whatever n is.  The factors
- * are LAPACK dgbtrf's (ab and ipiv, to the bit), so LAPACK's banded routines
- * accept them; whirl_band_solve also uses rdiag, set by whirl_band_factor. */
+ * a Jacobian kl + ku + 1 residual evaluations, whatever n is.  Factors,
+ * pivots and solutions are LAPACK dgbtrf's and dgbtrs's to the bit (band.c),
+ * so LAPACK's banded routines (dgbcon, ...) accept the factors. */
 #ifndef WHIRL_BAND_H
 #define WHIRL_BAND_H
 
@@ -14,7 +14,6 @@ typedef struct {
   int n, kl, ku, ldab;
   double *ab;
   int *ipiv;
-  double *rdiag; /* 1 / u(j, j) of the last factorisation */
 } whirl_band;
 
 whirl_band *whirl_band_alloc(int n, int kl, int ku);

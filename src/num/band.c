@@ -21,8 +21,7 @@ whirl_band *whirl_band_alloc(int n, int kl, int ku)
   m->ldab = 2 * kl + ku + 1;
   m->ab = calloc((size_t)m->ldab * (size_t)n, sizeof *m->ab);
   m->ipiv = calloc((size_t)n, sizeof *m->ipiv);
-  m->rdiag = calloc((size_t)n, sizeof *m->rdiag);
-  if (m->ab == NULL || m->ipiv == NULL || m->rdiag == NULL) {
+  if (m->ab == NULL || m->ipiv == NULL) {
     whirl_band_free(m);
     return NULL;
   }
@@ -34,7 +33,6 @@ void whirl_band_free(whirl_band *m)
   if (m != NULL) {
     free(m->ab);
     free(m->ipiv);
-    free(m->rdiag);
     free(m);
   }
 }
@@ -44,20 +42,16 @@ void whirl_band_zero(whirl_band *m)
   memset(m->ab, 0, (size_t)m->ldab * (size_t)m->n * sizeof *m->ab);
 }
 
-/* The LU factorisation below is LAPACK's unblocked dgbtf2 (reference
- * LAPACK 3.11, which dgbtrf itself runs for kl < 32) written out in C: the
- * same storage, the same pivots (the first largest |a| in the column, ipiv
- * 1-based as LAPACK's), the same operations in the same order, so the
- * factors are dgbtrf's to the bit (tests/test_band.c) and LAPACK's routines
- * (dgbtrs, dgbcon) accept them.  The solve applies them as dgbtrs does but
- * with U by rows and the reciprocals of its diagonal (kept at factorisation):
- * its results differ from dgbtrs's by rounding only.  What differs is cost:
- * reference BLAS does the column updates by one dger/dswap/dscal call per
- * column and the triangular solve by dtbsv, call overhead bound at the rod's
- * bandwidths (kl = ku = 10, 14), and dtbsv's column sweep waits on a
- * division and a store-to-load round trip per row; here the loops are
- * inline, of fixed length for those two bandwidths, and the solve's chain
- * from one unknown to the next is a multiply and an add (docs/design.md,
+/* The LU factorisation and solve below are LAPACK's unblocked dgbtf2 and
+ * dgbtrs (reference LAPACK 3.11, which dgbtrf itself runs for kl < 32)
+ * written out in C: the same storage, the same pivots (first largest |a|
+ * in the column, ipiv 1-based as LAPACK's), the same operations in the same
+ * order, so the factors and solutions are LAPACK's to the bit (tests/
+ * test_band.c) and LAPACK's routines (dgbcon, dgbtrs) accept the factors.
+ * What differs is cost: reference BLAS does the column updates by one
+ * dger/dswap/dscal call per column and the triangular solve by dtbsv, call
+ * overhead bound at the rod's bandwidths (kl = ku = 10, 14); here the loops
+ * are inline and, for those two bandwidths, of fixed length (docs/design.md,
  * "Performance (the rod)"). */
 
 /* a and the multipliers are different columns of one array: tell GCC so
@@ -72,8 +66,7 @@ void whirl_band_zero(whirl_band *m)
  * pivot; the factorisation is completed regardless). */
 static inline __attribute__((always_inline)) int band_lu(int n, const int kl, const int ku,
                                                          double *restrict ab, int ldab,
-                                                         int *restrict ipiv,
-                                                         double *restrict rdiag)
+                                                         int *restrict ipiv)
 {
   const int kv = ku + kl, ld1 = ldab - 1;
   int info = 0, ju = 0;
@@ -101,7 +94,6 @@ static inline __attribute__((always_inline)) int band_lu(int n, const int kl, co
       }
     }
     ipiv[j] = jp + j + 1;
-    rdiag[j] = 1 / col[jp]; /* the pivot, u(j, j) after the swap (inf if 0) */
     if (col[jp] == 0) {
       if (info == 0) {
         info = j + 1;
@@ -119,7 +111,7 @@ static inline __attribute__((always_inline)) int band_lu(int n, const int kl, co
       }
     }
     if (km > 0) {
-      const double r = rdiag[j];
+      const double r = 1 / col[0];
       for (int i = 1; i <= km; i++) {
         col[i] *= r;
       }
@@ -145,21 +137,20 @@ static inline __attribute__((always_inline)) int band_lu(int n, const int kl, co
   return info;
 }
 
-/* dgbtrs, one right-hand side, no transpose, with U by rows. */
+/* dgbtrs, one right-hand side, no transpose. */
 static inline __attribute__((always_inline)) void band_lu_solve(int n, const int kl,
                                                                 const int ku,
                                                                 const double *restrict ab,
                                                                 int ldab,
                                                                 const int *restrict ipiv,
-                                                                const double *restrict rdiag,
                                                                 double *restrict b)
 {
-  const int kv = kl + ku, ld1 = ldab - 1;
+  const int kv = kl + ku;
   if (n <= 0) {
     return;
   }
-  /* L: the interchanges and column updates of dgbtrs in its order; b[j]
-   * rides in a register from one column to the next */
+  /* L: dgbtrs's interchanges and column updates; b[j] rides in a register
+   * from one column to the next (no store-to-load round trip a column) */
   double y = b[0];
   for (int j = 0; j < n - 1; j++) {
     const int l = ipiv[j] - 1;
@@ -187,31 +178,25 @@ static inline __attribute__((always_inline)) void band_lu_solve(int n, const int
     y = next;
   }
   b[n - 1] = y;
-  /* U, kv superdiagonals, by rows: x_i = (b_i - sum_k u(i, i+k) x_{i+k}) /
-   * u(i, i), u(i, i+k) at stride ldab - 1; x_{i+1} enters last */
-  for (int i = n - 1; i >= 0; i--) {
-    const double *restrict ur = ab + (long)i * ldab + kv; /* ur[k ld1]: u(i, i+k) */
-    const double *restrict xr = b + i;
-    double s0 = b[i], s1 = 0;
-    if (i + kv < n) {
-      int k = kv;
-      for (; k >= 3; k -= 2) {
-        s0 -= ur[(long)k * ld1] * xr[k];
-        s1 += ur[(long)(k - 1) * ld1] * xr[k - 1];
-      }
-      if (k == 2) {
-        s1 += ur[2L * ld1] * xr[2];
-      }
-      s0 -= s1;
-      if (kv > 0) {
-        s0 -= ur[ld1] * xr[1];
-      }
-    } else {
-      for (int k = n - 1 - i; k >= 1; k--) {
-        s0 -= ur[(long)k * ld1] * xr[k];
+  /* U, upper triangular with kv superdiagonals: dtbsv by columns */
+  for (int j = n - 1; j >= 0; j--) {
+    if (b[j] != 0) {
+      const double *restrict uc = ab + (long)j * ldab; /* uc[kv]: u(j, j) */
+      b[j] /= uc[kv];
+      const double t = b[j];
+      if (j >= kv) { /* rows j - kv .. j - 1, a constant length */
+        double *restrict bj = b + j - kv;
+        for (int i = 0; i < kv; i++) {
+          bj[i] -= t * uc[i];
+        }
+      } else {
+        double *restrict bj = b;
+        const double *restrict u0 = uc + kv - j;
+        for (int i = 0; i < j; i++) {
+          bj[i] -= t * u0[i];
+        }
       }
     }
-    b[i] = s0 * rdiag[i];
   }
 }
 
@@ -220,11 +205,11 @@ int whirl_band_factor(whirl_band *m)
   int info;
   /* the rod's bandwidths (whirl_rod_bandwidth) with constant loop bounds */
   if (m->kl == 10 && m->ku == 10) {
-    info = band_lu(m->n, 10, 10, m->ab, m->ldab, m->ipiv, m->rdiag);
+    info = band_lu(m->n, 10, 10, m->ab, m->ldab, m->ipiv);
   } else if (m->kl == 14 && m->ku == 14) {
-    info = band_lu(m->n, 14, 14, m->ab, m->ldab, m->ipiv, m->rdiag);
+    info = band_lu(m->n, 14, 14, m->ab, m->ldab, m->ipiv);
   } else {
-    info = band_lu(m->n, m->kl, m->ku, m->ab, m->ldab, m->ipiv, m->rdiag);
+    info = band_lu(m->n, m->kl, m->ku, m->ab, m->ldab, m->ipiv);
   }
   if (info != 0) {
     WHIRL_FAIL(WHIRL_ENUMERIC, "banded LU: singular matrix (info %d)", info);
@@ -235,11 +220,11 @@ int whirl_band_factor(whirl_band *m)
 int whirl_band_solve(whirl_band *m, double *b)
 {
   if (m->kl == 10 && m->ku == 10) {
-    band_lu_solve(m->n, 10, 10, m->ab, m->ldab, m->ipiv, m->rdiag, b);
+    band_lu_solve(m->n, 10, 10, m->ab, m->ldab, m->ipiv, b);
   } else if (m->kl == 14 && m->ku == 14) {
-    band_lu_solve(m->n, 14, 14, m->ab, m->ldab, m->ipiv, m->rdiag, b);
+    band_lu_solve(m->n, 14, 14, m->ab, m->ldab, m->ipiv, b);
   } else {
-    band_lu_solve(m->n, m->kl, m->ku, m->ab, m->ldab, m->ipiv, m->rdiag, b);
+    band_lu_solve(m->n, m->kl, m->ku, m->ab, m->ldab, m->ipiv, b);
   }
   return WHIRL_OK;
 }
