@@ -4,7 +4,9 @@
  * A matrix with kl sub- and ku super-diagonals is kept as LAPACK wants it
  * for dgbtrf: column-major, leading dimension 2 kl + ku + 1, entry (i, j) at
  * ab[kl + ku + i - j + j ldab].  Cost: a factorisation is O(n kl (kl+ku)),
- * a Jacobian kl + ku + 1 residual evaluations, whatever n is. */
+ * a Jacobian kl + ku + 1 residual evaluations, whatever n is.  Factors,
+ * pivots and solutions are LAPACK dgbtrf's and dgbtrs's to the bit (band.c),
+ * so LAPACK's banded routines (dgbcon, ...) accept the factors. */
 #ifndef WHIRL_BAND_H
 #define WHIRL_BAND_H
 

@@ -92,17 +92,181 @@ double whirl_band_rcond(whirl_band *m)
   return info == 0 ? rcond : 0;
 }
 
+/* The LU factorisation and solve below are LAPACK's unblocked dgbtf2 and
+ * dgbtrs (reference LAPACK 3.11, which dgbtrf itself runs for kl < 32)
+ * written out in C: the same storage, the same pivots (first largest |a|
+ * in the column, ipiv 1-based as LAPACK's), the same operations in the same
+ * order, so the factors and solutions are LAPACK's to the bit (tests/
+ * test_band.c) and LAPACK's routines (dgbcon, dgbtrs) accept the factors.
+ * What differs is cost: reference BLAS does the column updates by one
+ * dger/dswap/dscal call per column and the triangular solve by dtbsv, call
+ * overhead bound at the rod's bandwidths (kl = ku = 10, 14); here the loops
+ * are inline and, for those two bandwidths, of fixed length (docs/design.md,
+ * "Performance (the rod)"). */
+
+/* a and the multipliers are different columns of one array: tell GCC so
+ * (restrict cannot, both pointers being based on ab) that it may vectorise */
+#if defined(__GNUC__) && !defined(__clang__)
+#define IVDEP _Pragma("GCC ivdep")
+#else
+#define IVDEP
+#endif
+
+/* dgbtf2: returns LAPACK's info (0, or the first j, 1-based, with a zero
+ * pivot; the factorisation is completed regardless). */
+static inline __attribute__((always_inline)) int band_lu(int n, const int kl, const int ku,
+                                                         double *restrict ab, int ldab,
+                                                         int *restrict ipiv)
+{
+  const int kv = ku + kl, ld1 = ldab - 1;
+  int info = 0, ju = 0;
+  /* the fill-in rows above the band: zero (the caller need not) */
+  for (int j = ku + 1; j < kv && j < n; j++) {
+    for (int i = kv - j; i < kl; i++) {
+      ab[i + (long)j * ldab] = 0;
+    }
+  }
+  for (int j = 0; j < n; j++) {
+    double *restrict col = ab + (long)j * ldab + kv; /* col[0] is a(j, j) */
+    if (j + kv < n) {
+      double *f = ab + (long)(j + kv) * ldab;
+      for (int i = 0; i < kl; i++) {
+        f[i] = 0;
+      }
+    }
+    const int km = kl < n - 1 - j ? kl : n - 1 - j;
+    int jp = 0;
+    double amax = fabs(col[0]);
+    for (int i = 1; i <= km; i++) {
+      if (fabs(col[i]) > amax) {
+        amax = fabs(col[i]);
+        jp = i;
+      }
+    }
+    ipiv[j] = jp + j + 1;
+    if (col[jp] == 0) {
+      if (info == 0) {
+        info = j + 1;
+      }
+      continue;
+    }
+    const int jr = j + ku + jp < n - 1 ? j + ku + jp : n - 1;
+    ju = ju > jr ? ju : jr;
+    if (jp != 0) {
+      /* rows j and j + jp over columns j..ju: stride ldab - 1 */
+      for (int c = 0; c <= ju - j; c++) {
+        const double t = col[jp + (long)c * ld1];
+        col[jp + (long)c * ld1] = col[(long)c * ld1];
+        col[(long)c * ld1] = t;
+      }
+    }
+    if (km > 0) {
+      const double r = 1 / col[0];
+      for (int i = 1; i <= km; i++) {
+        col[i] *= r;
+      }
+      for (int c = 1; c <= ju - j; c++) {
+        double *restrict a = col + (long)c * ld1; /* a[0] is a(j, j + c) */
+        const double y = a[0];
+        if (y == 0) {
+          continue;
+        }
+        if (km == kl) { /* all but the last kl columns: a constant length */
+          IVDEP
+          for (int i = 1; i <= kl; i++) {
+            a[i] -= col[i] * y;
+          }
+        } else {
+          for (int i = 1; i <= km; i++) {
+            a[i] -= col[i] * y;
+          }
+        }
+      }
+    }
+  }
+  return info;
+}
+
+/* dgbtrs, one right-hand side, no transpose. */
+static inline __attribute__((always_inline)) void band_lu_solve(int n, const int kl,
+                                                                const int ku,
+                                                                const double *restrict ab,
+                                                                int ldab,
+                                                                const int *restrict ipiv,
+                                                                double *restrict b)
+{
+  const int kv = kl + ku;
+  if (n <= 0) {
+    return;
+  }
+  /* L: dgbtrs's interchanges and column updates; b[j] rides in a register
+   * from one column to the next (no store-to-load round trip a column) */
+  double y = b[0];
+  for (int j = 0; j < n - 1; j++) {
+    const int l = ipiv[j] - 1;
+    if (l != j) {
+      const double t = b[l];
+      b[l] = y;
+      y = t;
+    }
+    b[j] = y;
+    double next = b[j + 1];
+    if (y != 0 && kl > 0) {
+      const double *restrict lc = ab + (long)j * ldab + kv + 1;
+      double *restrict bj = b + j + 1;
+      next -= lc[0] * y;
+      if (j + kl < n) { /* all but the last kl columns: a constant length */
+        for (int i = 1; i < kl; i++) {
+          bj[i] -= lc[i] * y;
+        }
+      } else {
+        for (int i = 1; i < n - 1 - j; i++) {
+          bj[i] -= lc[i] * y;
+        }
+      }
+    }
+    y = next;
+  }
+  b[n - 1] = y;
+  /* U, upper triangular with kv superdiagonals: dtbsv by columns */
+  for (int j = n - 1; j >= 0; j--) {
+    if (b[j] != 0) {
+      const double *restrict uc = ab + (long)j * ldab; /* uc[kv]: u(j, j) */
+      b[j] /= uc[kv];
+      const double t = b[j];
+      if (j >= kv) { /* rows j - kv .. j - 1, a constant length */
+        double *restrict bj = b + j - kv;
+        for (int i = 0; i < kv; i++) {
+          bj[i] -= t * uc[i];
+        }
+      } else {
+        double *restrict bj = b;
+        const double *restrict u0 = uc + kv - j;
+        for (int i = 0; i < j; i++) {
+          bj[i] -= t * u0[i];
+        }
+      }
+    }
+  }
+}
+
 int whirl_band_factor(whirl_band *m)
 {
   int st = equilibrate(m);
   if (st != WHIRL_OK) {
     return st;
   }
-  lapack_int info = LAPACKE_dgbtrf_work(LAPACK_COL_MAJOR, m->n, m->n, m->kl, m->ku, m->ab,
-                                        m->ldab, m->ipiv);
+  int info;
+  /* the rod's bandwidths (whirl_rod_bandwidth) with constant loop bounds */
+  if (m->kl == 10 && m->ku == 10) {
+    info = band_lu(m->n, 10, 10, m->ab, m->ldab, m->ipiv);
+  } else if (m->kl == 14 && m->ku == 14) {
+    info = band_lu(m->n, 14, 14, m->ab, m->ldab, m->ipiv);
+  } else {
+    info = band_lu(m->n, m->kl, m->ku, m->ab, m->ldab, m->ipiv);
+  }
   if (info != 0) {
-    WHIRL_FAIL(WHIRL_ENUMERIC, "banded LU: %s (info %d)",
-               info > 0 ? "singular matrix" : "bad argument", (int)info);
+    WHIRL_FAIL(WHIRL_ENUMERIC, "banded LU: singular matrix (info %d)", info);
   }
   return WHIRL_OK;
 }
@@ -112,10 +276,12 @@ int whirl_band_solve(whirl_band *m, double *b)
   for (int i = 0; i < m->n; i++) {
     b[i] *= m->rs[i];
   }
-  lapack_int info = LAPACKE_dgbtrs_work(LAPACK_COL_MAJOR, 'N', m->n, m->kl, m->ku, 1, m->ab,
-                                        m->ldab, m->ipiv, b, m->n);
-  if (info != 0) {
-    WHIRL_FAIL(WHIRL_ENUMERIC, "banded solve: bad argument %d", (int)-info);
+  if (m->kl == 10 && m->ku == 10) {
+    band_lu_solve(m->n, 10, 10, m->ab, m->ldab, m->ipiv, b);
+  } else if (m->kl == 14 && m->ku == 14) {
+    band_lu_solve(m->n, 14, 14, m->ab, m->ldab, m->ipiv, b);
+  } else {
+    band_lu_solve(m->n, m->kl, m->ku, m->ab, m->ldab, m->ipiv, b);
   }
   for (int j = 0; j < m->n; j++) {
     b[j] *= m->cs[j];
