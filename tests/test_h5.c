@@ -73,7 +73,7 @@ static void write_sample(const char *final, const double *x, const double *r)
   CHECK(whirl_h5_create(&h, final) == WHIRL_OK, "create: %s", whirl_error_message());
   CHECK(whirl_h5_write(h, "/observables/Fz", 0, NULL, &fz, "kappa/L^2", "axial force") ==
             WHIRL_OK, "Fz: %s", whirl_error_message());
-  CHECK(whirl_h5_write(h, "/shape/s", 1, &n1, x, "L", NULL) == WHIRL_OK, "s: %s",
+  CHECK(whirl_h5_write(h, "/shape/s", 1, &n1, x, "L", "arc length") == WHIRL_OK, "s: %s",
         whirl_error_message());
   CHECK(whirl_h5_write(h, "/shape/r", 3, d3, r, "L", "position") == WHIRL_OK, "r: %s",
         whirl_error_message());
@@ -155,7 +155,7 @@ TEST(attributes_on_groups_and_datasets)
         whirl_error_message());
   CHECK(whirl_h5_attr_string(h, "/a/b/c", "note", "deep") == WHIRL_OK, "%s",
         whirl_error_message());
-  CHECK(whirl_h5_write(h, "/shape/t", 1, &n, x, "period", NULL) == WHIRL_OK, "%s",
+  CHECK(whirl_h5_write(h, "/shape/t", 1, &n, x, "period", "times") == WHIRL_OK, "%s",
         whirl_error_message());
   CHECK(whirl_h5_attr_double(h, "/shape/t", "si_value", -2.385e-7) == WHIRL_OK, "%s",
         whirl_error_message());
@@ -179,8 +179,9 @@ TEST(attributes_on_groups_and_datasets)
             strcmp(s, "s") == 0, "si_units = '%s'", s);
   CHECK(whirl_h5_read_attr_string(final, "/shape/t", "units", s, sizeof s) == WHIRL_OK &&
             strcmp(s, "period") == 0, "units = '%s'", s);
-  CHECK(whirl_h5_read_attr_string(final, "/shape/t", "description", s, sizeof s) ==
-            WHIRL_EIO, "a NULL description must write no attribute");
+  /* (was: a NULL description wrote none; every dataset now has one, defect 13) */
+  CHECK(whirl_h5_read_attr_string(final, "/shape/t", "description", s, sizeof s) == WHIRL_OK &&
+            strcmp(s, "times") == 0, "description = '%s'", s);
   check_dataset(final, "/shape/t", x, 3);
   unlink(final);
 }
@@ -262,7 +263,7 @@ TEST(temp_name_until_commit)
   in_dir(final, sizeof final, "commit.h5");
   tmp_name(tmp, sizeof tmp, final);
   CHECK(whirl_h5_create(&h, final) == WHIRL_OK, "create: %s", whirl_error_message());
-  CHECK(whirl_h5_write(h, "/x", 0, NULL, &v, NULL, NULL) == WHIRL_OK, "%s",
+  CHECK(whirl_h5_write(h, "/x", 0, NULL, &v, "1", "a test value") == WHIRL_OK, "%s",
         whirl_error_message());
   CHECK(exists(tmp), "%s missing before commit", tmp);
   CHECK(!exists(final), "%s exists before commit", final);
@@ -280,7 +281,7 @@ TEST(abort_leaves_nothing)
   in_dir(final, sizeof final, "abort.h5");
   tmp_name(tmp, sizeof tmp, final);
   CHECK(whirl_h5_create(&h, final) == WHIRL_OK, "create: %s", whirl_error_message());
-  CHECK(whirl_h5_write(h, "/x", 0, NULL, &v, NULL, NULL) == WHIRL_OK, "%s",
+  CHECK(whirl_h5_write(h, "/x", 0, NULL, &v, "1", "a test value") == WHIRL_OK, "%s",
         whirl_error_message());
   whirl_h5_abort(h);
   CHECK(!exists(tmp), "%s left after abort", tmp);
@@ -330,7 +331,7 @@ TEST(commit_onto_directory_fails)
   tmp_name(tmp, sizeof tmp, final);
   mkdir(final, 0700);
   CHECK(whirl_h5_create(&h, final) == WHIRL_OK, "create: %s", whirl_error_message());
-  CHECK(whirl_h5_write(h, "/x", 0, NULL, &v, NULL, NULL) == WHIRL_OK, "%s",
+  CHECK(whirl_h5_write(h, "/x", 0, NULL, &v, "1", "a test value") == WHIRL_OK, "%s",
         whirl_error_message());
   CHECK(whirl_h5_commit(h) == WHIRL_EIO, "status");
   CHECK(strstr(whirl_error_message(), "cannot rename") != NULL, "message '%s'",
@@ -380,7 +381,7 @@ TEST(read_cap_too_small)
   fill(x, 7);
   in_dir(final, sizeof final, "cap.h5");
   CHECK(whirl_h5_create(&h, final) == WHIRL_OK, "create: %s", whirl_error_message());
-  CHECK(whirl_h5_write(h, "/x", 1, &d, x, NULL, NULL) == WHIRL_OK, "%s",
+  CHECK(whirl_h5_write(h, "/x", 1, &d, x, "1", "a test value") == WHIRL_OK, "%s",
         whirl_error_message());
   CHECK(whirl_h5_commit(h) == WHIRL_OK, "commit: %s", whirl_error_message());
   CHECK(whirl_h5_read(final, "/x", y, 6, &n) == WHIRL_EINVAL, "cap 6 < 7 accepted");
@@ -399,21 +400,79 @@ TEST(bad_arguments)
   CHECK(whirl_h5_create(NULL, final) == WHIRL_EINVAL, "NULL out");
   CHECK(whirl_h5_create(&h, "") == WHIRL_EINVAL, "empty path");
   CHECK(whirl_h5_commit(NULL) == WHIRL_EINVAL, "commit NULL");
-  CHECK(whirl_h5_write(NULL, "/x", 0, NULL, x, NULL, NULL) == WHIRL_EINVAL, "NULL handle");
+  CHECK(whirl_h5_write(NULL, "/x", 0, NULL, x, "1", "a test value") == WHIRL_EINVAL, "NULL handle");
   CHECK(whirl_h5_create(&h, final) == WHIRL_OK, "create: %s", whirl_error_message());
-  CHECK(whirl_h5_write(h, "/x", 5, d, x, NULL, NULL) == WHIRL_EINVAL, "rank 5");
-  CHECK(whirl_h5_write(h, "/x", -1, d, x, NULL, NULL) == WHIRL_EINVAL, "rank -1");
-  CHECK(whirl_h5_write(h, "/x", 1, NULL, x, NULL, NULL) == WHIRL_EINVAL, "NULL dims");
-  CHECK(whirl_h5_write(h, "/x", 1, d + 4, NULL, NULL, NULL) == WHIRL_EINVAL, "NULL data");
-  CHECK(whirl_h5_write(h, "", 1, d + 4, x, NULL, NULL) == WHIRL_EINVAL, "empty path");
+  CHECK(whirl_h5_write(h, "/x", 5, d, x, "1", "a test value") == WHIRL_EINVAL, "rank 5");
+  CHECK(whirl_h5_write(h, "/x", -1, d, x, "1", "a test value") == WHIRL_EINVAL, "rank -1");
+  CHECK(whirl_h5_write(h, "/x", 1, NULL, x, "1", "a test value") == WHIRL_EINVAL, "NULL dims");
+  CHECK(whirl_h5_write(h, "/x", 1, d + 4, NULL, "1", "a test value") == WHIRL_EINVAL, "NULL data");
+  CHECK(whirl_h5_write(h, "", 1, d + 4, x, "1", "a test value") == WHIRL_EINVAL, "empty path");
   CHECK(whirl_h5_attr_double(h, "/", "", 1.0) == WHIRL_EINVAL, "empty name");
   CHECK(whirl_h5_attr_string(h, "/", "s", NULL) == WHIRL_EINVAL, "NULL string");
-  CHECK(whirl_h5_write(h, "/x", 4, d, x, NULL, NULL) == WHIRL_OK, "rank 4: %s",
+  CHECK(whirl_h5_write(h, "/x", 4, d, x, "1", "a test value") == WHIRL_OK, "rank 4: %s",
         whirl_error_message());
-  CHECK(whirl_h5_write(h, "/x", 4, d, x, NULL, NULL) == WHIRL_EIO, "dataset written twice");
+  CHECK(whirl_h5_write(h, "/x", 4, d, x, "1", "a test value") == WHIRL_EIO, "dataset written twice");
   CHECK(strstr(whirl_error_message(), "/x") != NULL, "message '%s'", whirl_error_message());
   CHECK(whirl_h5_attr_double(h, "/x/y", "a", 1.0) == WHIRL_EIO, "group below a dataset");
   whirl_h5_abort(h);
+}
+
+/* Every dataset carries units and a description (docs/output.md): the
+ * writer refuses one without (issue 9, defect 13: /series/Fz had none). */
+TEST(units_and_description_required)
+{
+  char final[256];
+  double x[2] = {1.5, 2.5};
+  size_t d = 2, row = 2;
+  whirl_h5 *h = NULL;
+  in_dir(final, sizeof final, "units.h5");
+  CHECK(whirl_h5_create(&h, final) == WHIRL_OK, "create: %s", whirl_error_message());
+  CHECK(whirl_h5_write(h, "/a", 1, &d, x, NULL, "a value") == WHIRL_EINVAL, "no units");
+  CHECK(whirl_h5_write(h, "/b", 1, &d, x, "L", NULL) == WHIRL_EINVAL, "no description");
+  CHECK(whirl_h5_write(h, "/c", 1, &d, x, "", "a value") == WHIRL_EINVAL, "empty units");
+  CHECK(whirl_h5_replace(h, "/d", 1, &d, x, "L", "") == WHIRL_EINVAL, "replace, no description");
+  CHECK(whirl_h5_append(h, "/e", 2, &row, x, 1, NULL, "rows") == WHIRL_EINVAL, "append, no units");
+  CHECK(whirl_h5_append(h, "/f", 2, &row, x, 1, "L", NULL) == WHIRL_EINVAL, "append, no desc.");
+  CHECK(whirl_h5_write(h, "/g", 1, &d, x, "L", "a value") == WHIRL_OK, "both: %s",
+        whirl_error_message());
+  CHECK(whirl_h5_commit(h) == WHIRL_OK, "commit: %s", whirl_error_message());
+  char buf[32];
+  CHECK(whirl_h5_read_attr_string(final, "/a", "units", buf, sizeof buf) != WHIRL_OK,
+        "nothing written for /a");
+  CHECK(whirl_h5_read_attr_string(final, "/g", "description", buf, sizeof buf) == WHIRL_OK &&
+            strcmp(buf, "a value") == 0,
+        "/g described");
+  unlink(final);
+}
+
+/* A replaced dataset of the same size is overwritten in place: a checkpoint
+ * rewritten many times does not grow the file. */
+TEST(replace_in_place)
+{
+  char final[256];
+  enum { N = 4000 };
+  static double x[N];
+  size_t d = N, n = 0;
+  struct stat s1, s2;
+  whirl_h5 *h = NULL;
+  in_dir(final, sizeof final, "replace.h5");
+  CHECK(whirl_h5_create(&h, final) == WHIRL_OK, "create: %s", whirl_error_message());
+  for (int k = 0; k < 3; k++) {
+    x[0] = k;
+    CHECK(whirl_h5_replace(h, "/ck/y", 1, &d, x, "L", "state") == WHIRL_OK, "replace %d", k);
+  }
+  CHECK(whirl_h5_flush(h) == WHIRL_OK, "flush");
+  CHECK(whirl_h5_publish(h) == WHIRL_OK && stat(final, &s1) == 0, "publish");
+  for (int k = 3; k < 40; k++) {
+    x[0] = k;
+    CHECK(whirl_h5_replace(h, "/ck/y", 1, &d, x, "L", "state") == WHIRL_OK, "replace %d", k);
+    CHECK(whirl_h5_flush(h) == WHIRL_OK, "flush %d", k);
+  }
+  CHECK(whirl_h5_commit(h) == WHIRL_OK && stat(final, &s2) == 0, "commit");
+  /* 37 more copies of 32 KB would be 1.2 MB; a few KiB of metadata at most */
+  CHECK(s2.st_size - s1.st_size < 8192, "grew by %ld bytes", (long)(s2.st_size - s1.st_size));
+  CHECK(whirl_h5_read(final, "/ck/y", x, N, &n) == WHIRL_OK && n == N && x[0] == 39, "last");
+  unlink(final);
 }
 
 /* One use of every function, on success and on failure paths. */
@@ -514,6 +573,8 @@ int main(void)
   RUN(reading_missing_things_fails);
   RUN(read_cap_too_small);
   RUN(bad_arguments);
+  RUN(units_and_description_required);
+  RUN(replace_in_place);
   RUN(no_identifier_leaks);
   RUN(directory_left_empty);
   return CHECK_DONE();

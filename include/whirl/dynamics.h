@@ -16,6 +16,15 @@
 #include "whirl/dae.h"
 #include "whirl/rod.h"
 
+/* What drives the clamp (docs/model.md): its rate (speed, and actuation A,
+ * whose couple is prescribed too), or an axial torque (actuation B: the
+ * rate is an unknown). */
+typedef enum {
+  WHIRL_DYN_SPEED = 0,
+  WHIRL_DYN_AXIAL_TORQUE = 1,
+  WHIRL_DYN_TRANSVERSE_TORQUE = 2
+} whirl_dyn_drive;
+
 typedef struct {
   double sp;                    /* nominal Omega, signed */
   int nsched;                   /* schedule points (<= 32) */
@@ -28,15 +37,25 @@ typedef struct {
   int resumed;                  /* 1: a resumed run, whose frame at t_start is stored */
   int pin;                      /* 1: actuation A, the couple below on the pin */
   double txy;                   /* its nominal amplitude T_xy over kappa/L */
+  whirl_dyn_drive drive;        /* whirl_dyn_integrate's choice of integrator */
+  double torque;                /* AXIAL_TORQUE: nominal torque over kappa/L (the
+                                 * schedule scales it; sp is then not used) */
+  double step;                  /* AXIAL_TORQUE: > 0 backward Euler of this step, 0 IDA */
 } whirl_dyn_config;
 
+/* One output frame, the same for every drive. */
 typedef struct {
   double t, phi, omega;         /* time, clamp angle, clamp rate */
-  const double *y, *yp;         /* state in the rotating frame */
+  const double *y, *yp;         /* state in the rotating frame: the rod's n unknowns
+                                 * first, then the integrator's own (size in total) */
   double drift;                 /* max relative edge-length error */
+  double torque;                /* the applied torque: axial (AXIAL_TORQUE), the
+                                 * couple's amplitude (pin), 0 (speed) */
+  int size;                     /* length of y and yp (yp may be NULL: no rates yet) */
 } whirl_dyn_frame;
 
-/* Called at t = 0, every interval and at the end; nonzero stops the run. */
+/* Called at t_start (not when resumed), at every output time and at the
+ * last; nonzero stops the run. */
 typedef int (*whirl_dyn_output)(void *ctx, const whirl_dyn_frame *f);
 
 typedef struct {
@@ -46,6 +65,8 @@ typedef struct {
   int steady;         /* 1 if stopped by steady_tol */
 } whirl_dyn_stats;
 
+/* The schedule's factor f(t) (1 without a schedule). */
+double whirl_dyn_factor(const whirl_dyn_config *c, double t);
 double whirl_dyn_rate(const whirl_dyn_config *c, double t);
 /* The amplitude of the pin's couple at t (0 without a pin). */
 double whirl_dyn_couple(const whirl_dyn_config *c, double t);
@@ -68,6 +89,55 @@ void whirl_dyn_describe(const whirl_rod *rod, int i, char *buf, int cap);
  * saddle-point system of whirl_rod_rate_residual; yp gets xdot, 0 for the
  * tensions. */
 int whirl_dyn_consistent(whirl_rod *rod, double omega, double *y, double *yp);
+
+/* The output times: frame k at k interval for k < K, frame K at exactly
+ * t_end, K = ceil(t_end/interval) less those within 1e-9 interval of t_end
+ * (so that 0.9/0.3 gives 3).  An integer index, no float accumulation: a run
+ * stores at most whirl_dyn_frame_count(c) = K + 1 frames (whirl_run_estimate
+ * counts the same). */
+long whirl_dyn_last_frame(const whirl_dyn_config *c);
+long whirl_dyn_frame_count(const whirl_dyn_config *c);
+double whirl_dyn_frame_time(const whirl_dyn_config *c, long k);
+/* The index of the first frame after t (resumed runs start there). */
+long whirl_dyn_frame_after(const whirl_dyn_config *c, double t);
+
+/* An integrator behind the output loop: from its state at time *t to
+ * exactly tout (never past a kink of the schedule), and its state as a
+ * frame (t, y, yp, omega, phi, torque, size; the loop adds the drift). */
+typedef struct {
+  const char *name; /* what it is, for /solver/integrator */
+  int (*advance)(void *self, double tout, double *t);
+  void (*frame)(void *self, double t, whirl_dyn_frame *f);
+} whirl_dyn_integrator;
+
+/* THE output loop of every run: frame 0 (unless c->resumed), then advance
+ * to each output time of whirl_dyn_frame_time and output a frame, until
+ * t_end, a nonzero return of out, a failure, or (c->steady_tol > 0, after
+ * the schedule's last point) a steady state.  stats->t_final, max_drift,
+ * steady are set here. */
+int whirl_dyn_loop(whirl_rod *rod, const whirl_dyn_config *c, const whirl_dyn_integrator *in,
+                   void *self, whirl_dyn_output out, void *ctx, whirl_dyn_stats *stats);
+
+/* The state an integration starts from and ends at: y and yp of
+ * whirl_dyn_state_size(rod, c) doubles (the rod's n unknowns, and for an
+ * axial-torque run by IDA phi and Omega); have_yp = 1: (y, yp) is a
+ * consistent state (a checkpoint) and is used as it is, no consistent
+ * initialisation.  omega, phi: the crank's (axial torque). */
+typedef struct {
+  double *y, *yp;
+  int have_yp;
+  double omega, phi;
+} whirl_dyn_state;
+
+int whirl_dyn_state_size(const whirl_rod *rod, const whirl_dyn_config *c);
+
+/* Integrate the drive c->drive names (speed and transverse torque: IDA;
+ * axial torque: IDA with the bordered solver, or backward Euler when
+ * c->step > 0) from s at c->t_start through whirl_dyn_loop; s ends as the
+ * final state.  *integrator gets the integrator's name. */
+int whirl_dyn_integrate(whirl_rod *rod, const whirl_dyn_config *c, whirl_dyn_state *s,
+                        whirl_dyn_output out, void *ctx, whirl_dyn_stats *stats,
+                        const char **integrator);
 
 /* Integrate from y (consistent tensions computed here) at t = 0; y ends as
  * the final state. */

@@ -23,7 +23,8 @@ int whirl_h5_attr_int(whirl_h5 *h, const char *obj, const char *name, long v);
 int whirl_h5_attr_string(whirl_h5 *h, const char *obj, const char *name, const char *v);
 
 /* A dataset of doubles, row-major, rank 0..4 (rank 0: a scalar), with a
- * "units" attribute (may be NULL) and a "description" attribute (may be NULL). */
+ * "units" attribute and a "description" attribute: both required (NULL or
+ * empty: WHIRL_EINVAL), so that every dataset of every file has them. */
 int whirl_h5_write(whirl_h5 *h, const char *path, int rank, const size_t *dims,
                    const double *data, const char *units, const char *description);
 
@@ -49,6 +50,28 @@ int whirl_h5_truncate(whirl_h5 *h, const char *path, size_t nrows);
 int whirl_h5_replace(whirl_h5 *h, const char *path, int rank, const size_t *dims,
                      const double *data, const char *units, const char *description);
 int whirl_h5_open_append(whirl_h5 **out, const char *path);
+
+/* Disk space held for the end of a growing file: `bytes` are allocated in
+ * an unlinked file beside it (freed with the process).  A failed write or
+ * flush releases them at once, and so does closing, so that undoing the
+ * failed step and the close's own flush have room on a full disk (HDF5
+ * cannot discard what its caches hold: a close that cannot write fails
+ * and leaves the file half-closed).  0 releases it. */
+int whirl_h5_reserve(whirl_h5 *h, size_t bytes);
+
+/* The most file space rows rows of row doubles each take when appended
+ * (whole chunks, their index and the dataset's header): for estimates. */
+size_t whirl_h5_append_bound(size_t row, size_t rows);
+
+/* 1 once a write or flush of h has failed. */
+int whirl_h5_failed(const whirl_h5 *h);
+
+/* Every write and flush is checked: a failed one returns WHIRL_EIO with
+ * "FILE: OBJECT: what: reason", the reason being the system's when a
+ * system call failed (e.g. "No space left on device").  Appends close the
+ * dataset, which writes its cached chunks: an append that returns OK has
+ * handed its rows to the operating system, and a flush that returns OK has
+ * written the metadata that makes them part of the file. */
 
 /* Reading back (tests, resume): a dataset's total element count and data,
  * an attribute's value. */

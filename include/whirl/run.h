@@ -19,6 +19,8 @@ typedef struct {
   int frames;            /* frames stored */
   int steady;            /* 1 if stopped by numerics.steady_tol */
   const char *integrator; /* rod runs: what integrated them (a static string) */
+  int already_complete;  /* whirl_run_resume: the file was finished (complete = 1) and
+                          * is left byte for byte as it was; the fields above are its */
 } whirl_run_result;
 
 /* Progress of a long run: fraction of t_end done, simulated time [s], and
@@ -36,7 +38,10 @@ int whirl_run(const whirl_scene *sc, const char *out_path, const char *command,
 
 /* Continue the rod run stored in out_path from its last checkpoint, with
  * the scene it was run with (the caller reads it back from /scene): frames
- * appended to the file, complete = 1 at the end. */
+ * appended to the file, complete = 1 at the end.  The integrator restarts
+ * from the checkpoint's (y, yp) as they are (no consistent initialisation
+ * that could fail).  A finished file (complete = 1) is not touched: its
+ * results are returned with res->already_complete = 1. */
 int whirl_run_resume(const whirl_scene *sc, const char *out_path, const char *command,
                      whirl_progress_fn progress, void *progress_ctx, whirl_run_result *res);
 

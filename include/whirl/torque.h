@@ -30,20 +30,23 @@ typedef int (*whirl_torque_output)(void *ctx, const whirl_torque_frame *f);
 int whirl_torque_run(whirl_rod *rod, double torque0, double torque_rate, double h, double t_end,
                      double *y, double *omega, int every, whirl_torque_output out, void *ctx);
 
-/* The same with the torque of a schedule: T(t) = whirl_dyn_rate(c, t) (c->sp
- * is then the nominal torque over kappa/L), to c->t_end, output every
- * c->interval (rounded to whole steps). */
-int whirl_torque_run_schedule(whirl_rod *rod, const whirl_dyn_config *c, double h, double *y,
-                              double *omega, whirl_torque_output out, void *ctx);
-
 /* IDA: integrate from (y, *omega, *phi) at c->t_start under the torque
- * T(t) = whirl_dyn_rate(c, t) (c->sp the nominal torque over kappa/L), output
+ * T(t) = whirl_dyn_rate(c, t) (c->sp the nominal torque over kappa/L, unless
+ * c->drive = WHIRL_DYN_AXIAL_TORQUE: then c->torque), output
  * at t_start (if 0), every c->interval and at c->t_end.  The rate is made
  * balanced first (two Euler steps; the given *omega only starts them); with
  * c->steady_tol > 0 the run stops once steady (whirl_dyn_unsteadiness) after
  * the schedule's last point; y, *omega, *phi end as the final state. */
 int whirl_torque_dae_run(whirl_rod *rod, const whirl_dyn_config *c, double *y, double *omega,
                          double *phi, whirl_torque_output out, void *ctx, whirl_dyn_stats *stats);
+
+/* whirl_dyn_integrate for c->drive = WHIRL_DYN_AXIAL_TORQUE: the torque
+ * T(t) = c->torque f(t); backward Euler of step c->step (> 0), else IDA with
+ * the bordered solver, made balanced first by two Euler steps (unless
+ * s->have_yp: a checkpoint's consistent (y, phi, Omega) and rates). */
+int whirl_torque_integrate(whirl_rod *rod, const whirl_dyn_config *c, whirl_dyn_state *s,
+                           whirl_dyn_output out, void *ctx, whirl_dyn_stats *stats,
+                           const char **integrator);
 
 /* The DAE of whirl_torque_dae_run, for its tests: unknowns (y, phi, Omega),
  * n + 2 of them (n = whirl_rod_size); the residual, and its Jacobian dF/dy +

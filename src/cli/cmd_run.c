@@ -110,6 +110,10 @@ static int do_resume(const cli_spec *spec, const char *h5, const cli_list *sets)
     fprintf(stderr, "whirl run: %s\n", whirl_error_message());
     return st == WHIRL_EINTR ? (caught == SIGTERM ? 143 : 130) : whirl_status_exit_code(st);
   }
+  if (res.already_complete) {
+    fprintf(stderr, "whirl run: %s is complete (complete = 1): nothing to resume, left as it is\n",
+            h5);
+  }
   whirl_tsv_observables_header(stdout, NULL);
   whirl_tsv_observables_row(stdout, &res.obs, NULL, 0);
   fprintf(stderr, "t_final=%.6g\nframes=%d\noutput=%s\n", res.t_final, res.frames, h5);

@@ -9,6 +9,7 @@
 
 #include "whirl/error.h"
 #include "whirl/newton.h"
+#include "whirl/torque.h"
 
 /* The schedule's factor f(t). */
 static double factor(const whirl_dyn_config *c, double t)
@@ -28,6 +29,8 @@ static double factor(const whirl_dyn_config *c, double t)
   }
   return c->sched_f[n - 1];
 }
+
+double whirl_dyn_factor(const whirl_dyn_config *c, double t) { return factor(c, t); }
 
 double whirl_dyn_rate(const whirl_dyn_config *c, double t)
 {
@@ -170,74 +173,188 @@ double whirl_dyn_next_stop(const whirl_dyn_config *c, double t)
   return c->t_end;
 }
 
-static int emit(whirl_dyn_output out, void *ctx, whirl_rod *rod, const whirl_dyn_config *c,
-                double t, const double *y, const double *yp, whirl_dyn_stats *s)
+long whirl_dyn_last_frame(const whirl_dyn_config *c)
 {
-  set_couple(rod, c, t);
-  whirl_dyn_frame f = {t, whirl_dyn_angle(c, t), whirl_dyn_rate(c, t), y, yp,
-                       whirl_rod_drift(rod, y)};
-  s->max_drift = fmax(s->max_drift, f.drift);
-  return out ? out(ctx, &f) : 0;
+  if (!(c->interval > 0) || !(c->t_end > 0) || !isfinite(c->t_end / c->interval)) {
+    return c->t_end > 0 ? 1 : 0; /* no usable interval: the start and the end */
+  }
+  const double x = c->t_end / c->interval;
+  const double k = ceil(x - 1e-9);
+  return k < 1 ? 1 : k > 1e15 ? (long)1e15 : (long)k;
+}
+
+long whirl_dyn_frame_count(const whirl_dyn_config *c) { return whirl_dyn_last_frame(c) + 1; }
+
+double whirl_dyn_frame_time(const whirl_dyn_config *c, long k)
+{
+  const long last = whirl_dyn_last_frame(c);
+  return k >= last ? c->t_end : (double)k * c->interval;
+}
+
+long whirl_dyn_frame_after(const whirl_dyn_config *c, double t)
+{
+  const long last = whirl_dyn_last_frame(c);
+  if (!(c->interval > 0) || t < 0) {
+    return t < c->t_end ? (t <= 0 ? 1 : last) : last + 1;
+  }
+  if (t >= c->t_end * (1 - 1e-12)) {
+    return last + 1;
+  }
+  const double k = floor(t / c->interval + 1e-9) + 1;
+  return k > (double)last ? last : (long)k;
+}
+
+int whirl_dyn_loop(whirl_rod *rod, const whirl_dyn_config *c, const whirl_dyn_integrator *in,
+                   void *self, whirl_dyn_output out, void *ctx, whirl_dyn_stats *stats)
+{
+  const long last = whirl_dyn_last_frame(c);
+  const double last_kink = c->nsched > 0 ? c->sched_t[c->nsched - 1] : 0;
+  double t = c->t_start;
+  int st = WHIRL_OK, stop = 0;
+  whirl_dyn_frame f;
+  stats->max_drift = 0;
+  stats->steady = 0;
+  if (!c->resumed) { /* a resumed run does not store its first frame again */
+    in->frame(self, t, &f);
+    f.drift = whirl_rod_drift(rod, f.y);
+    stats->max_drift = f.drift;
+    stop = out ? out(ctx, &f) : 0;
+  }
+  /* the frames by their index: at most last + 1 of them, whatever the floats do */
+  for (long k = whirl_dyn_frame_after(c, t); !stop && k <= last; k++) {
+    if ((st = in->advance(self, whirl_dyn_frame_time(c, k), &t)) != WHIRL_OK) {
+      break;
+    }
+    in->frame(self, t, &f);
+    f.drift = whirl_rod_drift(rod, f.y);
+    stats->max_drift = fmax(stats->max_drift, f.drift);
+    stop = out ? out(ctx, &f) : 0;
+    if (c->steady_tol > 0 && t >= last_kink && f.yp != NULL &&
+        whirl_dyn_unsteadiness(rod, f.omega, f.y, f.yp) <= c->steady_tol) {
+      stats->steady = 1;
+      break;
+    }
+  }
+  stats->t_final = t;
+  return st;
+}
+
+/* ---- the speed-driven rod (and actuation A) by IDA ---------------------- */
+
+typedef struct {
+  dae_ctx dc;
+  whirl_dae *dae;
+  double *y, *yp, *id;
+  double t;
+} speed_ida;
+
+static int speed_advance(void *self, double tout, double *t)
+{
+  speed_ida *w = self;
+  int st = WHIRL_OK;
+  while (st == WHIRL_OK && w->t < tout * (1 - 1e-14)) {
+    /* stop exactly at tout: an interpolated state misses the constraints */
+    st = whirl_dae_advance(w->dae, tout, fmin(tout, whirl_dyn_next_stop(w->dc.c, w->t)), &w->t,
+                           w->y, w->yp);
+  }
+  *t = w->t;
+  return st;
+}
+
+static void speed_frame(void *self, double t, whirl_dyn_frame *f)
+{
+  speed_ida *w = self;
+  const whirl_dyn_config *c = w->dc.c;
+  set_couple(w->dc.rod, c, t);
+  *f = (whirl_dyn_frame){t,    whirl_dyn_angle(c, t),   whirl_dyn_rate(c, t),
+                         w->y, w->yp,                    0,
+                         whirl_dyn_couple(c, t), whirl_rod_size(w->dc.rod)};
+}
+
+static const whirl_dyn_integrator speed_integrator = {"SUNDIALS IDA (BDF), banded LU (LAPACK)",
+                                                      speed_advance, speed_frame};
+
+/* IDA from s (its rates: consistent ones computed unless s->have_yp). */
+static int speed_open(speed_ida *w, whirl_rod *rod, const whirl_dyn_config *c, whirl_dyn_state *s)
+{
+  const int n = whirl_rod_size(rod), bw = whirl_rod_bandwidth(rod);
+  *w = (speed_ida){{rod, c}, NULL, s->y, s->yp, malloc((size_t)n * sizeof *w->id), c->t_start};
+  if (w->id == NULL) {
+    WHIRL_FAIL(WHIRL_ENOMEM, "dynamics: no memory for %d unknowns", n);
+  }
+  whirl_rod_ids(rod, w->id);
+  set_couple(rod, c, c->t_start);
+  int st;
+  if (!s->have_yp &&
+      (st = whirl_dyn_consistent(rod, whirl_dyn_rate(c, c->t_start), s->y, s->yp)) != WHIRL_OK) {
+    return st;
+  }
+  whirl_dae_problem p = {n,  bw,      bw,      dae_res, dae_jac,  &w->dc,
+                         w->id, c->rtol, c->atol, 1e3,     500000, describe, NULL};
+  if ((w->dae = whirl_dae_alloc(&p, c->t_start, s->y, s->yp)) == NULL) {
+    char why[512]; /* the message is rewritten from itself: copy it first */
+    snprintf(why, sizeof why, "%s", whirl_error_message());
+    WHIRL_FAIL(WHIRL_ENUMERIC, "dynamics: cannot set up IDA (%s)", why);
+  }
+  return WHIRL_OK;
+}
+
+static void speed_close(speed_ida *w, whirl_dyn_stats *s)
+{
+  if (w->dae != NULL) {
+    whirl_dae_get_stats(w->dae, &s->dae);
+  }
+  whirl_dae_free(w->dae);
+  free(w->id);
+}
+
+int whirl_dyn_state_size(const whirl_rod *rod, const whirl_dyn_config *c)
+{
+  const int n = whirl_rod_size(rod);
+  return c->drive == WHIRL_DYN_AXIAL_TORQUE && !(c->step > 0) ? n + 2 : n;
+}
+
+int whirl_dyn_integrate(whirl_rod *rod, const whirl_dyn_config *c, whirl_dyn_state *s,
+                        whirl_dyn_output out, void *ctx, whirl_dyn_stats *stats,
+                        const char **integrator)
+{
+  whirl_dyn_stats ds = {0};
+  int st;
+  if (c->drive == WHIRL_DYN_AXIAL_TORQUE) {
+    st = whirl_torque_integrate(rod, c, s, out, ctx, &ds, integrator);
+  } else {
+    whirl_dyn_config cc = *c; /* actuation A: the pin and its couple */
+    cc.pin = c->drive == WHIRL_DYN_TRANSVERSE_TORQUE;
+    speed_ida w;
+    *integrator = speed_integrator.name;
+    st = speed_open(&w, rod, &cc, s);
+    if (st == WHIRL_OK) {
+      st = whirl_dyn_loop(rod, &cc, &speed_integrator, &w, out, ctx, &ds);
+    } else {
+      ds.t_final = c->t_start;
+    }
+    speed_close(&w, &ds);
+    s->omega = whirl_dyn_rate(&cc, ds.t_final);
+    s->phi = whirl_dyn_angle(&cc, ds.t_final);
+  }
+  if (stats) {
+    *stats = ds;
+  }
+  return st;
 }
 
 int whirl_dyn_run(whirl_rod *rod, const whirl_dyn_config *c, double *y, whirl_dyn_output out,
                   void *ctx, whirl_dyn_stats *stats)
 {
-  const int n = whirl_rod_size(rod), bw = whirl_rod_bandwidth(rod);
-  double *yp = calloc((size_t)n, sizeof *yp), *id = malloc((size_t)n * sizeof *id);
-  whirl_dyn_stats s = {0};
-  int st = WHIRL_OK;
-  if (yp == NULL || id == NULL) {
-    free(yp);
-    free(id);
+  const int n = whirl_rod_size(rod);
+  whirl_dyn_config cc = *c;
+  cc.drive = c->pin ? WHIRL_DYN_TRANSVERSE_TORQUE : WHIRL_DYN_SPEED;
+  whirl_dyn_state s = {y, calloc((size_t)n, sizeof *s.yp), 0, 0, 0};
+  const char *name;
+  if (s.yp == NULL) {
     WHIRL_FAIL(WHIRL_ENOMEM, "dynamics: no memory for %d unknowns", n);
   }
-  whirl_rod_ids(rod, id);
-  set_couple(rod, c, c->t_start);
-  if ((st = whirl_dyn_consistent(rod, whirl_dyn_rate(c, c->t_start), y, yp)) != WHIRL_OK) {
-    free(yp);
-    free(id);
-    return st;
-  }
-  dae_ctx dc = {rod, c};
-  whirl_dae_problem p = {n,       bw,      bw,  dae_res, dae_jac, &dc,
-                         id,      c->rtol, c->atol, 1e3, 500000, describe, NULL};
-  whirl_dae *dae = whirl_dae_alloc(&p, c->t_start, y, yp);
-  if (dae == NULL) {
-    free(yp);
-    free(id);
-    char why[512]; /* the message is rewritten from itself: copy it first */
-    snprintf(why, sizeof why, "%s", whirl_error_message());
-    WHIRL_FAIL(WHIRL_ENUMERIC, "dynamics: cannot set up IDA (%s)", why);
-  }
-  double t = c->t_start;
-  const double last_kink = c->nsched > 0 ? c->sched_t[c->nsched - 1] : 0;
-  /* a resumed run does not store its first frame again */
-  int stop = c->resumed ? 0 : emit(out, ctx, rod, c, c->t_start, y, yp, &s);
-  const int k0 = 1 + (int)floor(c->t_start / c->interval * (1 + 1e-12));
-  for (int k = k0; !stop && st == WHIRL_OK && t < c->t_end; k++) {
-    const double tout = fmin(c->t_end, k * c->interval);
-    while (st == WHIRL_OK && t < tout * (1 - 1e-14)) {
-      /* stop exactly at tout: an interpolated state misses the constraints */
-      st = whirl_dae_advance(dae, tout, fmin(tout, whirl_dyn_next_stop(c, t)), &t, y, yp);
-    }
-    if (st != WHIRL_OK) {
-      break;
-    }
-    stop = emit(out, ctx, rod, c, t, y, yp, &s);
-    if (c->steady_tol > 0 && t >= last_kink &&
-        whirl_dyn_unsteadiness(rod, whirl_dyn_rate(c, t), y, yp) <= c->steady_tol) {
-      s.steady = 1;
-      break;
-    }
-  }
-  whirl_dae_get_stats(dae, &s.dae);
-  s.t_final = t;
-  if (stats) {
-    *stats = s;
-  }
-  whirl_dae_free(dae);
-  free(yp);
-  free(id);
+  const int st = whirl_dyn_integrate(rod, &cc, &s, out, ctx, stats, &name);
+  free(s.yp);
   return st;
 }

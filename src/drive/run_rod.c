@@ -5,7 +5,9 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <time.h>
+#include <unistd.h>
 
 #include "whirl/dynamics.h"
 #include "whirl/error.h"
@@ -25,9 +27,15 @@ typedef struct {
   double *time, *r, *tension, *twist, *obs[5], *angle, *rate, *drift, *torque, *tilt;
   int has_twist;
   double *x; /* one frame's positions, rotating frame */
-  double *last_y; /* the state of the last frame collected, and its time, rate, angle */
-  double last_t, last_omega, last_phi;
+  double *zero; /* m zeros: the rates of a frame that has none yet */
+  /* the integrator's state (m doubles, y and yp) at the last frame collected,
+   * and its time, rate, angle; and the same at the last checkpoint stored */
+  int m;
+  double *last_y, *last_yp, last_t, last_omega, last_phi;
   int have_last;
+  double *ck_y, *ck_yp, ck_t, ck_omega, ck_phi;
+  int have_ck;
+  long max_frames;  /* whirl_dyn_frame_count: no run stores more */
   whirl_progress_fn progress;
   void *pctx;
   double applied;   /* the applied torque of the frame being collected */
@@ -38,18 +46,31 @@ typedef struct {
   int stopped; /* the progress callback asked to stop */
   /* the output file, written as the run goes (checkpoints) */
   whirl_h5 *h;
-  int flushed;        /* frames in the file already (before this process: resumed) */
+  int flushed;        /* frames stored: appended AND flushed (a frame counts only then) */
   int base;           /* frames in the file before this process started */
   double last_ckpt;   /* wall time of the last checkpoint */
   int io_error;
+  int too_many;       /* more frames than whirl_dyn_frame_count (a defect: refused) */
+  const char *xmf_stale; /* the XDMF beside the output, removed once the file is replaced */
 } frames;
 
 static int checkpoint(frames *fr);
+static void discard_xmf(frames *fr);
 
 /* A checkpoint (frames appended, the state saved, the file flushed) every
  * CKPT_FRAMES frames or CKPT_WALL seconds: a killed run loses at most that. */
 #define CKPT_FRAMES 50
 #define CKPT_WALL 2.0
+/* Fixed file space of an output file beside its data: superblock, groups,
+ * /params' ~50 attributes, /observables, /solver and the root attributes. */
+#define FILE_HEADER_BYTES (256.0 * 1024)
+/* the reserve held for the end of a growing file (whirl_h5_reserve): the
+ * close's rollback and flush of metadata, besides the checkpoint (written
+ * in place) */
+#define RESERVE_BYTES (128 * 1024)
+
+/* a dataset's header and attributes, at most */
+#define DATASET_BYTES 4096
 
 static double now(void)
 {
@@ -94,13 +115,20 @@ static int reserve(frames *fr, size_t need)
 static int collect(void *ctx, const whirl_dyn_frame *f)
 {
   frames *fr = ctx;
+  if ((long)fr->base + fr->n >= fr->max_frames) { /* the loop's cap, enforced again here */
+    fr->too_many = 1;
+    return 1;
+  }
   if (!reserve(fr, (size_t)fr->n + 1)) {
     fr->oom = 1;
     return 1;
   }
   const int k = fr->n++;
   const double c = cos(f->phi), s = sin(f->phi);
-  memcpy(fr->last_y, f->y, (size_t)whirl_rod_size(fr->rod) * sizeof *f->y);
+  const double *yp = f->yp != NULL ? f->yp : fr->zero;
+  const int m = f->size < fr->m ? f->size : fr->m;
+  memcpy(fr->last_y, f->y, (size_t)m * sizeof *f->y);
+  memcpy(fr->last_yp, yp, (size_t)m * sizeof *yp);
   fr->last_t = f->t;
   fr->last_omega = f->omega;
   fr->last_phi = f->phi;
@@ -113,12 +141,18 @@ static int collect(void *ctx, const whirl_dyn_frame *f)
     q[1] = s * p[0] + c * p[1];
     q[2] = p[2];
   }
-  whirl_rod_tensions(fr->rod, f->y, fr->tension + (size_t)k * (size_t)fr->segments);
+  /* the tension, positive when the segment is pulled: the constraints'
+   * multipliers lambda are its opposite (docs/model.md, the residual) */
+  double *tn = fr->tension + (size_t)k * (size_t)fr->segments;
+  whirl_rod_tensions(fr->rod, f->y, tn);
+  for (int j = 0; j < fr->segments; j++) {
+    tn[j] = -tn[j];
+  }
   if (fr->has_twist) {
     whirl_rod_twist(fr->rod, f->y, fr->twist + (size_t)k * (size_t)fr->segments);
   }
   whirl_observables o;
-  whirl_rod_observables(fr->rod, f->omega, f->y, f->yp, &o);
+  whirl_rod_observables(fr->rod, f->omega, f->y, yp, &o);
   const double v[5] = {o.fz, o.tz, o.txy, o.delta, o.dtheta};
   for (int j = 0; j < 5; j++) {
     fr->obs[j][k] = v[j];
@@ -127,7 +161,7 @@ static int collect(void *ctx, const whirl_dyn_frame *f)
   fr->angle[k] = f->phi;
   fr->rate[k] = f->omega / fr->tau;
   fr->drift[k] = f->drift;
-  fr->torque[k] = fr->pin_mode ? whirl_dyn_couple(fr->cfg, f->t) : fr->applied;
+  fr->torque[k] = f->torque;
   fr->tilt[k] = fr->pin_mode ? whirl_rod_base_tilt(fr->rod, f->y) : 0;
   if (fr->h != NULL && (k == 0 || fr->n - (fr->flushed - fr->base) >= CKPT_FRAMES ||
                         now() - fr->last_ckpt >= CKPT_WALL)) {
@@ -158,7 +192,11 @@ static void frames_free(frames *fr)
   free(fr->torque);
   free(fr->tilt);
   free(fr->x);
+  free(fr->zero);
   free(fr->last_y);
+  free(fr->last_yp);
+  free(fr->ck_y);
+  free(fr->ck_yp);
   for (int k = 0; k < 5; k++) {
     free(fr->obs[k]);
   }
@@ -185,7 +223,8 @@ static int series_table(const frames *fr, series_def *t)
   t[k++] = (series_def){"/series/r", fr->r, 3, {nn, 3}, "L",
                         "node positions x, y, z in the lab frame, [time][node][xyz]"};
   t[k++] = (series_def){"/series/tension", fr->tension, 2, {ns, 0}, "kappa/L^2",
-                        "tension of each segment (the length constraints' multipliers)"};
+                        "tension of each segment, positive when it is pulled (minus the length "
+                        "constraints' multipliers)"};
   t[k++] = (series_def){"/series/clamp_angle", fr->angle, 1, {0, 0}, "rad",
                         "angle of the clamp about z"};
   t[k++] = (series_def){"/series/clamp_rate", fr->rate, 1, {0, 0}, "rad/s",
@@ -209,8 +248,14 @@ static int series_table(const frames *fr, series_def *t)
   static const char *const names[5] = {"/series/Fz", "/series/Tz", "/series/Txy",
                                        "/series/delta", "/series/dtheta"};
   static const char *const units[5] = {"kappa/L^2", "kappa/L", "kappa/L", "L", "rad"};
+  static const char *const what[5] = {
+      "propulsive force e_z . int f_v ds at each frame",
+      "axial torque applied by the actuator at each frame",
+      "transverse torque amplitude about the anchor at each frame",
+      "distance of the free end from the axis at each frame",
+      "wrapping angle theta(L) - theta(0), unwrapped, at each frame"};
   for (int j = 0; j < 5; j++) {
-    t[k++] = (series_def){names[j], fr->obs[j], 1, {0, 0}, units[j], NULL};
+    t[k++] = (series_def){names[j], fr->obs[j], 1, {0, 0}, units[j], what[j]};
   }
   return k;
 }
@@ -221,8 +266,9 @@ static size_t series_row(const series_def *d)
   return d->rank == 1 ? 1 : d->rank == 2 ? d->dims[0] : d->dims[0] * d->dims[1];
 }
 
-/* The frames [fr->flushed - fr->base, fr->n) of memory appended to /series. */
-static int append_series(frames *fr)
+/* The frames of memory not yet stored, [fr->flushed - fr->base, fr->n),
+ * appended to /series and flushed: only then do they count as stored. */
+static int store_series(frames *fr)
 {
   const size_t k = (size_t)(fr->flushed - fr->base), m = (size_t)fr->n - k;
   series_def t[MAX_SERIES];
@@ -238,40 +284,84 @@ static int append_series(frames *fr)
       return st;
     }
   }
+  if ((st = whirl_h5_flush(fr->h)) != WHIRL_OK) {
+    return st;
+  }
   fr->flushed = fr->base + fr->n;
   return WHIRL_OK;
 }
 
-/* Frames to the file, the state at frame time t (tau) to /checkpoint, flush,
- * and the file under its final name from the first checkpoint on. */
-/* The frames so far to /series and the last frame's state to /checkpoint. */
-static int save_state(frames *fr)
+/* /checkpoint: the state (y, yp), time, rate, angle and the stored frames'
+ * count; written in place (no new file space) and flushed. */
+static int write_checkpoint(frames *fr, const double *y, const double *yp, double t,
+                            double omega, double phi)
 {
-  const size_t n = (size_t)whirl_rod_size(fr->rod);
+  const size_t m = (size_t)fr->m;
   int st;
-  if ((st = append_series(fr)) || !fr->have_last) {
-    return st;
-  }
-  if ((st = whirl_h5_replace(fr->h, "/checkpoint/y", 1, &n, fr->last_y, NULL,
-                             "the state in the clamp's frame")) ||
-      (st = whirl_h5_attr_double(fr->h, "/checkpoint", "t", fr->last_t)) ||
-      (st = whirl_h5_attr_double(fr->h, "/checkpoint", "omega", fr->last_omega)) ||
-      (st = whirl_h5_attr_double(fr->h, "/checkpoint", "phi", fr->last_phi)) ||
+  if ((st = whirl_h5_replace(fr->h, "/checkpoint/y", 1, &m, y,
+                             "mixed: positions L, tensions kappa/L^2, twist angles rad, "
+                             "crank angle rad, crank rate 1/tau",
+                             "the solver's unknowns in the clamp's frame at time t "
+                             "(docs/model.md)")) ||
+      (st = whirl_h5_replace(fr->h, "/checkpoint/yp", 1, &m, yp,
+                             "the units of /checkpoint/y per tau",
+                             "their rates at time t, consistent with them: a resumed run "
+                             "restarts the integrator from (y, yp)")) ||
+      (st = whirl_h5_attr_double(fr->h, "/checkpoint", "t", t)) ||
+      (st = whirl_h5_attr_double(fr->h, "/checkpoint", "omega", omega)) ||
+      (st = whirl_h5_attr_double(fr->h, "/checkpoint", "phi", phi)) ||
       (st = whirl_h5_attr_int(fr->h, "/checkpoint", "frames", fr->flushed))) {
     return st;
   }
+  return whirl_h5_flush(fr->h);
+}
+
+/* The frames so far stored, then the last frame's state as the checkpoint
+ * (so the checkpoint never points past the stored frames). */
+static int save_state(frames *fr)
+{
+  int st;
+  if ((st = store_series(fr)) || !fr->have_last || fr->flushed - fr->base != fr->n) {
+    return st;
+  }
+  if ((st = write_checkpoint(fr, fr->last_y, fr->last_yp, fr->last_t, fr->last_omega,
+                             fr->last_phi)) != WHIRL_OK) {
+    return st;
+  }
+  memcpy(fr->ck_y, fr->last_y, (size_t)fr->m * sizeof *fr->ck_y);
+  memcpy(fr->ck_yp, fr->last_yp, (size_t)fr->m * sizeof *fr->ck_yp);
+  fr->ck_t = fr->last_t;
+  fr->ck_omega = fr->last_omega;
+  fr->ck_phi = fr->last_phi;
+  fr->have_ck = 1;
   return WHIRL_OK;
 }
 
-/* save_state (collect() has kept the frame as the last one), flush, publish. */
+/* save_state (collect() has kept the frame as the last one), publish. */
 static int checkpoint(frames *fr)
 {
   int st;
-  if ((st = save_state(fr)) || (st = whirl_h5_flush(fr->h)) || (st = whirl_h5_publish(fr->h))) {
+  if ((st = save_state(fr)) || (st = whirl_h5_publish(fr->h))) {
     return st;
   }
+  discard_xmf(fr); /* the file under the final name is this run's now */
   fr->last_ckpt = now();
   return WHIRL_OK;
+}
+
+/* After a failed write: the file back to what was stored (series cut to the
+ * stored frames, the last stored checkpoint), for the close to write.  The
+ * failure released the disk reserve (whirl_h5_reserve), so this has room. */
+static void rollback(frames *fr)
+{
+  series_def t[MAX_SERIES];
+  const int ns = series_table(fr, t);
+  for (int j = 0; j < ns; j++) {
+    (void)whirl_h5_truncate(fr->h, t[j].path, (size_t)fr->flushed); /* absent: nothing to cut */
+  }
+  if (fr->have_ck) {
+    (void)write_checkpoint(fr, fr->ck_y, fr->ck_yp, fr->ck_t, fr->ck_omega, fr->ck_phi);
+  }
 }
 
 static int write_solver(whirl_h5 *h, const whirl_run_result *res)
@@ -310,7 +400,8 @@ static int open_rod(const whirl_scene *sc, const char *out_path, const char *com
     fr->h = NULL;
     return st;
   }
-  if ((st = whirl_output_root(fr->h, "rod", command, 0)) ||
+  if ((st = whirl_h5_reserve(fr->h, RESERVE_BYTES)) ||
+      (st = whirl_output_root(fr->h, "rod", command, 0)) ||
       (st = whirl_output_scene(fr->h, sc)) ||
       (st = whirl_h5_attr_double(fr->h, "/series", "tau", fr->tau))) {
     whirl_h5_abort(fr->h);
@@ -319,65 +410,81 @@ static int open_rod(const whirl_scene *sc, const char *out_path, const char *com
   return st;
 }
 
-/* The rest of the frames, observables, solver, complete; close; XDMF. */
+/* OUT.xmf for OUT.h5 (its .h5 replaced, else .xmf added). */
+static void xmf_name(const char *out_path, char *xmf, size_t cap)
+{
+  const size_t len = strlen(out_path);
+  snprintf(xmf, cap, "%.*s.xmf",
+           (int)(len > 3 && strcmp(out_path + len - 3, ".h5") == 0 ? len - 3 : len), out_path);
+}
+
+/* An XDMF file describes the HDF5 file it sits beside: once that is
+ * replaced, an old one points at frames that are gone. */
+static void discard_xmf(frames *fr)
+{
+  if (fr->xmf_stale != NULL) {
+    char xmf[1024];
+    xmf_name(fr->xmf_stale, xmf, sizeof xmf);
+    (void)unlink(xmf);
+    fr->xmf_stale = NULL;
+  }
+}
+
+/* The XDMF of every frame stored in out_path (resumed runs' earlier ones too). */
+static int write_xmf(const char *out_path, frames *fr)
+{
+  char xmf[1024];
+  const char *base = strrchr(out_path, '/');
+  base = base ? base + 1 : out_path;
+  xmf_name(out_path, xmf, sizeof xmf);
+  double *times = malloc((size_t)(fr->flushed > 0 ? fr->flushed : 1) * sizeof *times);
+  size_t nt = 0;
+  if (times == NULL ||
+      whirl_h5_read(out_path, "/series/time", times, (size_t)fr->flushed, &nt) != WHIRL_OK) {
+    free(times);
+    (void)unlink(xmf);
+    return whirl_error_set(WHIRL_EIO, "%s: cannot read the times back for the XDMF", out_path);
+  }
+  const int st = whirl_xdmf_write(xmf, base, times, (int)nt, fr->nodes);
+  free(times);
+  return st;
+}
+
+/* The rest of the frames, the checkpoint, observables, solver, then
+ * complete; close; XDMF.  A failed write stops it: the file is rolled back
+ * to its stored frames and checkpoint and closed with complete = 0. */
 static int close_rod(const whirl_scene *sc, const char *out_path, frames *fr,
                      const whirl_run_result *res, int complete)
 {
-  int st;
-  /* the last frame's state too: a finished or stopped file can be resumed */
-  if ((st = save_state(fr)) || (st = whirl_output_observables(fr->h, &res->obs, &sc->phys)) ||
-      (st = write_solver(fr->h, res)) ||
-      (st = whirl_h5_attr_int(fr->h, "/", "complete", complete))) {
-    whirl_h5_commit(fr->h);
+  int st = WHIRL_OK;
+  if (!fr->io_error &&
+      ((st = save_state(fr)) || (st = whirl_output_observables(fr->h, &res->obs, &sc->phys)) ||
+       (st = write_solver(fr->h, res)) || (st = whirl_h5_flush(fr->h)) ||
+       (complete && (st = whirl_h5_attr_int(fr->h, "/", "complete", 1))))) {
+    fr->io_error = 1;
+  }
+  if (fr->io_error) {
+    char why[1024]; /* the first failure is the one to report */
+    snprintf(why, sizeof why, "%s", whirl_error_message());
+    rollback(fr);
+    const int published = fr->have_ck;
+    const int cst = whirl_h5_commit(fr->h);
     fr->h = NULL;
-    return st;
+    if (published && cst == WHIRL_OK) {
+      (void)write_xmf(out_path, fr); /* best effort: none is better than a stale one */
+    }
+    if (!published) {
+      return whirl_error_set(WHIRL_EIO, "%s (nothing was stored)", why);
+    }
+    return whirl_error_set(WHIRL_EIO, "%s; %s keeps the %d frames stored before it (complete = 0)",
+                           why, out_path, fr->flushed);
   }
   st = whirl_h5_commit(fr->h);
   fr->h = NULL;
   if (st != WHIRL_OK) {
     return st;
   }
-  char xmf[1024];
-  const char *base = strrchr(out_path, '/');
-  base = base ? base + 1 : out_path;
-  const size_t len = strlen(out_path);
-  snprintf(xmf, sizeof xmf, "%.*s.xmf",
-           (int)(len > 3 && strcmp(out_path + len - 3, ".h5") == 0 ? len - 3 : len), out_path);
-  /* the XDMF lists every frame of the file, resumed runs' earlier ones too */
-  double *times = malloc((size_t)fr->flushed * sizeof *times);
-  size_t nt = 0;
-  if (times == NULL ||
-      whirl_h5_read(out_path, "/series/time", times, (size_t)fr->flushed, &nt) != WHIRL_OK) {
-    free(times);
-    return whirl_error_set(WHIRL_EIO, "%s: cannot read the times back for the XDMF", out_path);
-  }
-  st = whirl_xdmf_write(xmf, base, times, (int)nt, fr->nodes);
-  free(times);
-  return st;
-}
-
-void whirl_run_estimate(const whirl_scene *sc, double *memory, double *disk)
-{
-  const whirl_params *p = &sc->phys;
-  const double nodes = (double)sc->segments + 1, nb = sc->twist ? 5 : 4;
-  const double unknowns = nb * sc->segments, band = 2 * 14 + 14 + 1;
-  double nframes;
-  if (sc->model == WHIRL_MODEL_ROD) {
-    const double t_end = sc->t_end > 0 ? sc->t_end : 3 * p->tau;
-    const double interval = sc->interval > 0 ? sc->interval : t_end / 100;
-    nframes = t_end / interval + 2;
-  } else {
-    nframes = sc->frames;
-  }
-  /* per frame: positions, tensions, twist, 5 observables and 4 more */
-  const double per_frame = 8 * (3 * nodes + 2 * sc->segments + 9);
-  *disk = nframes * (sc->model == WHIRL_MODEL_ROD ? per_frame : 8 * 3 * (double)sc->points);
-  /* frames in memory, and the band matrices (IDA's with its pivoting
-   * rows, whirl's copy, the initial solve's) and some 40 vectors */
-  *memory = *disk + 8 * unknowns * (3 * band + 40);
-  if (sc->model != WHIRL_MODEL_ROD) {
-    *memory = *disk;
-  }
+  return write_xmf(out_path, fr);
 }
 
 /* The scene in the rod's units (lengths over L, times over tau). */
@@ -396,28 +503,49 @@ static void config(const whirl_scene *sc, whirl_dyn_config *c)
   c->rtol = sc->rtol;
   c->atol = sc->atol;
   c->steady_tol = sc->steady_tol;
+  if (sc->drive == WHIRL_DRIVE_AXIAL_TORQUE) { /* actuation B: the crank's rate is unknown */
+    c->drive = WHIRL_DYN_AXIAL_TORQUE;
+    c->torque = sc->tz != 0 ? sc->tz : sc->torque / p->torque_scale;
+    c->step = sc->step > 0 ? sc->step / p->tau : 0;
+  } else if (sc->drive == WHIRL_DRIVE_TRANSVERSE_TORQUE) { /* actuation A: couples on a pin */
+    c->drive = WHIRL_DYN_TRANSVERSE_TORQUE;
+    c->pin = 1;
+    c->txy = sc->txy != 0 ? sc->txy : sc->torque / p->torque_scale;
+  }
 }
 
-/* A torque-driven frame into the frames of the speed-driven runs. */
-static int collect_torque(void *ctx, const whirl_torque_frame *f)
+void whirl_run_estimate(const whirl_scene *sc, double *memory, double *disk)
 {
-  frames *fr = ctx;
-  const int n = whirl_rod_size(fr->rod);
-  double *zero = NULL;
-  const double *yp = f->yp;
-  if (yp == NULL) {
-    zero = calloc((size_t)n, sizeof *zero);
-    if (zero == NULL) {
-      fr->oom = 1;
-      return 1;
-    }
-    yp = zero;
+  const double nodes = (double)sc->segments + 1, nb = sc->twist ? 5 : 4;
+  const double unknowns = nb * sc->segments, band = 2 * 14 + 14 + 1;
+  struct stat st;
+  const double text = sc->source[0] != '\0' && stat(sc->source, &st) == 0 ? (double)st.st_size : 0;
+  if (sc->model != WHIRL_MODEL_ROD) {
+    *disk = 8 * 3 * (double)sc->frames * sc->points + 8 * ((double)sc->frames + sc->points) +
+            FILE_HEADER_BYTES + text;
+    *memory = *disk;
+    return;
   }
-  fr->applied = f->tz_applied;
-  whirl_dyn_frame g = {f->t, f->phi, f->omega, f->y, yp, whirl_rod_drift(fr->rod, f->y)};
-  const int r = collect(ctx, &g);
-  free(zero);
-  return r;
+  whirl_dyn_config c;
+  config(sc, &c);
+  /* the frames a run can store (the output loop's own count) */
+  const long nframes = whirl_dyn_frame_count(&c);
+  const size_t rows[4] = {3 * (size_t)(sc->segments + 1), (size_t)sc->segments,
+                          sc->twist ? (size_t)sc->segments : 0, 1};
+  /* /series: r, tension, twist and 11 numbers a frame (time, clamp angle
+   * and rate, drift, torque, tilt, 5 observables), each its own dataset */
+  double d = 0;
+  for (int k = 0; k < 3; k++) {
+    d += rows[k] > 0 ? (double)whirl_h5_append_bound(rows[k], (size_t)nframes) : 0;
+  }
+  d += 11 * (double)whirl_h5_append_bound(1, (size_t)nframes);
+  /* /checkpoint: y and yp of the state (and the crank's angle and rate) */
+  d += 2 * 8 * (unknowns + 2) + 2 * DATASET_BYTES;
+  *disk = d + FILE_HEADER_BYTES + text + RESERVE_BYTES;
+  /* nframes in memory, and the band matrices (IDA's with its pivoting
+   * rows, whirl's copy, the initial solve's) and some 40 vectors */
+  const double per_frame = 8 * (3 * nodes + (1 + (sc->twist ? 1 : 0)) * sc->segments + 11);
+  *memory = (double)nframes * per_frame + 8 * unknowns * (3 * band + 40);
 }
 
 /* A whole dataset into a new array (*data, *count elements). */
@@ -460,34 +588,73 @@ static int read_rows(const char *file, const char *path, double *dst, size_t row
   return WHIRL_OK;
 }
 
-/* Where a resumed run restarts: the state, time and frame count of the last
- * checkpoint of out_path; the file opened for appending, cut to them. */
-static int resume_from(const char *out_path, frames *fr, double *y, int n, whirl_dyn_config *cfg,
-                       double *omega, double *phi)
+/* The result of a finished file, read back: it is left as it is. */
+static int finished(const char *out_path, frames *fr, whirl_run_result *res)
 {
-  size_t got = 0;
+  static const char *const names[5] = {"/observables/Fz", "/observables/Tz",
+                                       "/observables/Txy", "/observables/delta",
+                                       "/observables/dtheta"};
+  double v[5] = {0}, t = 0, steady = 0, dummy;
+  size_t n = 0;
+  for (int k = 0; k < 5; k++) {
+    if (whirl_h5_read(out_path, names[k], &v[k], 1, &n) != WHIRL_OK) {
+      return WHIRL_EINVAL;
+    }
+  }
+  (void)whirl_h5_read(out_path, "/series/time", &dummy, 0, &n); /* the count, for want of room */
+  if (whirl_h5_read_attr_double(out_path, "/solver", "t_final", &t) != WHIRL_OK ||
+      whirl_h5_read_attr_double(out_path, "/solver", "steady", &steady) != WHIRL_OK ||
+      whirl_h5_read_attr_double(out_path, "/observables", "sp", &res->obs.sp) != WHIRL_OK) {
+    return WHIRL_EINVAL;
+  }
+  res->obs = (whirl_observables){res->obs.sp, v[0], v[1], v[2], v[3], v[4]};
+  res->t_final = t;
+  res->steady = steady != 0;
+  res->frames = (int)n;
+  res->already_complete = 1;
+  (void)fr;
+  return WHIRL_OK;
+}
+
+/* Where a resumed run restarts: the state (and its rates, when the file
+ * has them), time and frames of the last checkpoint of out_path; the frames
+ * up to it read back into memory (the file is then written anew). */
+static int resume_from(const char *out_path, frames *fr, whirl_dyn_state *s, int n,
+                       whirl_dyn_config *cfg)
+{
+  size_t got = 0, gotp = 0;
   double t = 0;
   int st;
+  const int m = fr->m;
   if (fr->torque_mode &&
-      (whirl_h5_read_attr_double(out_path, "/checkpoint", "omega", omega) != WHIRL_OK ||
-       whirl_h5_read_attr_double(out_path, "/checkpoint", "phi", phi) != WHIRL_OK)) {
+      (whirl_h5_read_attr_double(out_path, "/checkpoint", "omega", &s->omega) != WHIRL_OK ||
+       whirl_h5_read_attr_double(out_path, "/checkpoint", "phi", &s->phi) != WHIRL_OK)) {
     return whirl_error_set(WHIRL_EINVAL, "%s: its checkpoint has no crank rate and angle to resume "
                            "from", out_path);
   }
-  if ((st = whirl_h5_read(out_path, "/checkpoint/y", y, (size_t)n, &got)) != WHIRL_OK ||
+  if ((st = whirl_h5_read(out_path, "/checkpoint/y", s->y, (size_t)m, &got)) != WHIRL_OK ||
       (st = whirl_h5_read_attr_double(out_path, "/checkpoint", "t", &t)) != WHIRL_OK) {
     char why[512]; /* the message is rewritten from itself: copy it first */
     snprintf(why, sizeof why, "%s", whirl_error_message());
     return whirl_error_set(WHIRL_EINVAL, "%s: no checkpoint to resume from (%s)", out_path, why);
   }
-  if (got != (size_t)n) {
-    WHIRL_FAIL(WHIRL_EINVAL, "%s: the checkpoint has %zu unknowns, the scene %d", out_path, got, n);
+  /* files of older versions hold y of the rod alone, without yp: resumed
+   * from y by a consistent initialisation */
+  if (got != (size_t)m && got != (size_t)n) {
+    WHIRL_FAIL(WHIRL_EINVAL, "%s: the checkpoint has %zu unknowns, the scene %d", out_path, got, m);
+  }
+  s->have_yp = got == (size_t)m &&
+               whirl_h5_read(out_path, "/checkpoint/yp", s->yp, (size_t)m, &gotp) == WHIRL_OK &&
+               gotp == (size_t)m;
+  if (m > n && !s->have_yp) { /* the crank's angle and rate after the rod's unknowns */
+    s->y[n] = s->phi;
+    s->y[n + 1] = s->omega;
   }
   char buf[32];
   if (whirl_h5_read_attr_string(out_path, "/", "version", buf, sizeof buf) != WHIRL_OK) {
     WHIRL_FAIL(WHIRL_EINVAL, "%s: not a whirl file", out_path);
   }
-  /* the frames up to the checkpoint's time (the series are appended before
+  /* the frames up to the checkpoint's time (the series are stored before
    * the checkpoint is written, so later frames may exist: they are dropped) */
   double *times = NULL;
   size_t nt = 0, nall = 0;
@@ -498,6 +665,10 @@ static int resume_from(const char *out_path, frames *fr, double *y, int n, whirl
     nt++;
   }
   free(times);
+  if ((long)nt > fr->max_frames) {
+    WHIRL_FAIL(WHIRL_EINVAL, "%s: %zu frames, more than its scene's %ld", out_path, nt,
+               fr->max_frames);
+  }
   if (!reserve(fr, nt)) {
     WHIRL_FAIL(WHIRL_ENOMEM, "%s: no memory for its %zu frames", out_path, nt);
   }
@@ -516,14 +687,15 @@ static int resume_from(const char *out_path, frames *fr, double *y, int n, whirl
   cfg->t_start = t;
   cfg->resumed = 1;
   if (!fr->torque_mode) { /* the prescribed rate and angle, from the schedule */
-    *omega = whirl_dyn_rate(cfg, t);
-    *phi = whirl_dyn_angle(cfg, t);
+    s->omega = whirl_dyn_rate(cfg, t);
+    s->phi = whirl_dyn_angle(cfg, t);
   }
   /* the checkpoint is the last frame's state until the run makes new ones */
-  memcpy(fr->last_y, y, (size_t)n * sizeof *y);
+  memcpy(fr->last_y, s->y, (size_t)m * sizeof *s->y);
+  memcpy(fr->last_yp, s->have_yp ? s->yp : fr->zero, (size_t)m * sizeof *s->yp);
   fr->last_t = t;
-  fr->last_omega = *omega;
-  fr->last_phi = *phi;
+  fr->last_omega = s->omega;
+  fr->last_phi = s->phi;
   fr->have_last = 1;
   return WHIRL_OK;
 }
@@ -548,6 +720,13 @@ static int pinned_steady(const whirl_rod_params *rp, const whirl_dyn_config *cfg
   return st;
 }
 
+/* Is the file at out_path a finished run (root attribute complete = 1)? */
+static int is_complete(const char *out_path)
+{
+  double c = 0;
+  return whirl_h5_read_attr_double(out_path, "/", "complete", &c) == WHIRL_OK && c == 1;
+}
+
 static int run_rod(const whirl_scene *sc, const char *out_path, const char *command,
                    whirl_progress_fn progress, void *progress_ctx, whirl_run_result *res,
                    int resume)
@@ -562,10 +741,17 @@ static int run_rod(const whirl_scene *sc, const char *out_path, const char *comm
                          p->zeta_r / (p->eta_perp * p->length * p->length)};
   whirl_dyn_config cfg;
   config(sc, &cfg);
-  whirl_rod *rod = whirl_rod_alloc(&rp);
-  const int n = rod ? whirl_rod_size(rod) : 0;
-  double *y = rod ? malloc((size_t)n * sizeof *y) : NULL;
   frames fr = {0};
+  if (resume && is_complete(out_path)) { /* nothing to do: the file stays as it is */
+    const int st = finished(out_path, &fr, res);
+    return st == WHIRL_OK ? st
+                          : whirl_error_set(st, "%s: complete = 1, but its results cannot be "
+                                            "read back (%s)", out_path, whirl_error_message());
+  }
+  whirl_rod *rod = whirl_rod_alloc(&rp);
+  const int n = rod ? whirl_rod_size(rod) : 0, m = rod ? whirl_dyn_state_size(rod, &cfg) : 1;
+  whirl_dyn_state state = {malloc((size_t)m * sizeof(double)), calloc((size_t)m, sizeof(double)),
+                           0, p->omega * p->tau, 0};
   fr.rod = rod;
   fr.cfg = &cfg;
   fr.nodes = sc->segments + 1;
@@ -575,37 +761,30 @@ static int run_rod(const whirl_scene *sc, const char *out_path, const char *comm
   fr.progress = progress;
   fr.pctx = progress_ctx;
   fr.wall0 = now();
-  fr.torque_mode = sc->drive == WHIRL_DRIVE_AXIAL_TORQUE;
-  fr.pin_mode = sc->drive == WHIRL_DRIVE_TRANSVERSE_TORQUE;
-  if (fr.pin_mode) {
-    cfg.pin = 1;
-    cfg.txy = sc->txy != 0 ? sc->txy : sc->torque / p->torque_scale;
-  }
-  /* actuation B: the crank's rate (a start; IDA balances it) and angle;
-   * cfg.sp is then the nominal torque over kappa/L, the schedule its factor */
-  double om = p->omega * p->tau, phi = 0;
-  if (fr.torque_mode) {
-    cfg.sp = sc->tz != 0 ? sc->tz : sc->torque / p->torque_scale;
-  }
+  fr.torque_mode = cfg.drive == WHIRL_DYN_AXIAL_TORQUE;
+  fr.pin_mode = cfg.drive == WHIRL_DYN_TRANSVERSE_TORQUE;
+  fr.m = m;
+  fr.max_frames = whirl_dyn_frame_count(&cfg);
+  fr.xmf_stale = out_path;
   fr.x = malloc(3 * (size_t)fr.nodes * sizeof *fr.x);
-  fr.last_y = malloc((size_t)(n > 0 ? n : 1) * sizeof *fr.last_y);
+  fr.zero = calloc((size_t)m, sizeof *fr.zero);
+  fr.last_y = malloc((size_t)m * sizeof *fr.last_y);
+  fr.last_yp = malloc((size_t)m * sizeof *fr.last_yp);
+  fr.ck_y = malloc((size_t)m * sizeof *fr.ck_y);
+  fr.ck_yp = malloc((size_t)m * sizeof *fr.ck_yp);
   int st = WHIRL_OK;
-  if (rod == NULL || y == NULL || fr.x == NULL || fr.last_y == NULL) {
+  if (rod == NULL || !state.y || !state.yp || !fr.x || !fr.zero || !fr.last_y || !fr.last_yp ||
+      !fr.ck_y || !fr.ck_yp) {
     st = whirl_error_set(WHIRL_ENOMEM, "run: no memory for a rod of %d segments", sc->segments);
   } else if (resume) {
-    st = resume_from(out_path, &fr, y, n, &cfg, &om, &phi);
-    if (st == WHIRL_OK && fr.torque_mode && sc->step > 0) {
-      st = whirl_error_set(WHIRL_EINVAL, "%s: resuming a backward-Euler run (numerics.step) is not "
-                           "implemented; without numerics.step the run uses IDA and resumes",
-                           out_path);
-    }
+    st = resume_from(out_path, &fr, &state, n, &cfg);
     if (st == WHIRL_OK) {
       st = open_rod(sc, out_path, command, &fr);
     }
   } else {
-    whirl_rod_straight(rod, y); /* the pinned rod: along z (psi = 0) */
+    whirl_rod_straight(rod, state.y); /* the pinned rod: along z (psi = 0) */
     if (fr.pin_mode && sc->start == 1) {
-      st = pinned_steady(&rp, &cfg, y, n);
+      st = pinned_steady(&rp, &cfg, state.y, n);
     }
     if (st == WHIRL_OK && out_path != NULL) {
       st = open_rod(sc, out_path, command, &fr);
@@ -614,28 +793,12 @@ static int run_rod(const whirl_scene *sc, const char *out_path, const char *comm
   if (st == WHIRL_OK) {
     whirl_dyn_stats ds = {0};
     fr.last_ckpt = now();
-    res->integrator = fr.torque_mode && sc->step > 0
-                          ? "backward Euler (fixed step, halved where Newton fails), bordered LU"
-                      : fr.torque_mode ? "SUNDIALS IDA (BDF), bordered banded LU (LAPACK)"
-                                       : "SUNDIALS IDA (BDF), banded LU (LAPACK)";
-    if (fr.torque_mode && sc->step > 0) { /* fixed-step backward Euler */
-      const double h = sc->step / p->tau;
-      st = whirl_torque_run_schedule(rod, &cfg, h, y, &om, collect_torque, &fr);
-      ds.t_final = fr.n > 0 ? fr.time[fr.n - 1] / p->tau : 0;
-      ds.dae.steps = (long)lround(ds.t_final / h);
-      for (int k = 0; k < fr.n; k++) {
-        ds.max_drift = fmax(ds.max_drift, fr.drift[k]);
-      }
-    } else if (fr.torque_mode) {
-      st = whirl_torque_dae_run(rod, &cfg, y, &om, &phi, collect_torque, &fr, &ds);
-      for (int k = 0; k < fr.n; k++) {
-        ds.max_drift = fmax(ds.max_drift, fr.drift[k]);
-      }
-    } else {
-      st = whirl_dyn_run(rod, &cfg, y, collect, &fr, &ds);
-    }
+    st = whirl_dyn_integrate(rod, &cfg, &state, collect, &fr, &ds, &res->integrator);
     if (fr.oom) {
       st = whirl_error_set(WHIRL_ENOMEM, "run: no memory for frame %d", fr.n);
+    } else if (fr.too_many) {
+      st = whirl_error_set(WHIRL_ENUMERIC, "run: more than the %ld frames of t_end/interval: "
+                           "stopped", fr.max_frames);
     } else if (fr.io_error) {
       st = WHIRL_EIO;
     }
@@ -645,13 +808,16 @@ static int run_rod(const whirl_scene *sc, const char *out_path, const char *comm
     res->nonlinear_failures = ds.dae.nonlin_fails;
     res->error_test_failures = ds.dae.err_test_fails;
     res->max_drift = ds.max_drift;
+    for (int k = 0; k < fr.n; k++) { /* the earlier frames of a resumed run too */
+      res->max_drift = fmax(res->max_drift, fr.drift[k]);
+    }
     res->t_final = (fr.n > 0 ? fr.time[fr.n - 1] / p->tau : cfg.t_start) * p->tau;
     res->steady = ds.steady;
     res->frames = fr.base + fr.n;
     if (fr.n > 0) {
       const int k = fr.n - 1;
       const double sp_end = fr.torque_mode ? fabs(fr.rate[k] * p->tau)
-                                           : fabs(whirl_dyn_rate(&cfg, ds.t_final));
+                                           : fabs(whirl_dyn_rate(&cfg, fr.time[k] / p->tau));
       res->obs = (whirl_observables){sp_end,        fr.obs[0][k], fr.obs[1][k],
                                      fr.obs[2][k], fr.obs[3][k], fr.obs[4][k]};
     }
@@ -675,7 +841,8 @@ static int run_rod(const whirl_scene *sc, const char *out_path, const char *comm
     }
   }
   frames_free(&fr);
-  free(y);
+  free(state.y);
+  free(state.yp);
   whirl_rod_free(rod);
   return st;
 }

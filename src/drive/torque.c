@@ -115,9 +115,28 @@ typedef struct {
   const whirl_dyn_config *c;
 } torque_law;
 
+/* c with its nominal torque in c->torque (older callers give it in c->sp). */
+static whirl_dyn_config as_torque(const whirl_dyn_config *c)
+{
+  whirl_dyn_config cc = *c;
+  if (cc.drive != WHIRL_DYN_AXIAL_TORQUE) {
+    cc.drive = WHIRL_DYN_AXIAL_TORQUE;
+    cc.torque = c->sp;
+    cc.step = 0;
+  }
+  cc.pin = 0;
+  return cc;
+}
+
+/* The applied torque of an axial-torque config at t. */
+static double applied(const whirl_dyn_config *c, double t)
+{
+  return c->torque * whirl_dyn_factor(c, t);
+}
+
 static double torque_at(const torque_law *law, double t)
 {
-  return law->c ? whirl_dyn_rate(law->c, t) : law->t0 + law->rate * t;
+  return law->c ? applied(law->c, t) : law->t0 + law->rate * t;
 }
 
 static int run(whirl_rod *rod, const torque_law *law, double h, double t_end, double *y,
@@ -128,20 +147,6 @@ int whirl_torque_run(whirl_rod *rod, double torque0, double torque_rate, double 
 {
   torque_law law = {torque0, torque_rate, NULL};
   return run(rod, &law, h, t_end, y, omega, every, out, ctx);
-}
-
-int whirl_torque_run_schedule(whirl_rod *rod, const whirl_dyn_config *c, double h, double *y,
-                              double *omega, whirl_torque_output out, void *ctx)
-{
-  torque_law law = {0, 0, c};
-  const int every = c->interval > h ? (int)lround(c->interval / h) : 1;
-  if (out != NULL) { /* the initial frame */
-    whirl_torque_frame f = {0, *omega, y, torque_at(&law, 0), 0, NULL};
-    if (out(ctx, &f)) {
-      return WHIRL_OK;
-    }
-  }
-  return run(rod, &law, h, c->t_end, y, omega, every, out, ctx);
 }
 
 /* A step of h from (y, omega) at time t, split in halves (recursively, up
@@ -215,7 +220,7 @@ static int tdae_res(void *ctx, double t, const double *y, const double *yp, doub
     return 1; /* recoverable: IDA retries with a smaller step */
   }
   r[n] = yp[n] - om;
-  r[n + 1] = whirl_rod_axial_torque(d->rod, om, y, yp, NULL, NULL, NULL) - whirl_dyn_rate(d->c, t);
+  r[n + 1] = whirl_rod_axial_torque(d->rod, om, y, yp, NULL, NULL, NULL) - applied(d->c, t);
   return isfinite(r[n + 1]) ? 0 : 1;
 }
 
@@ -250,7 +255,8 @@ int whirl_torque_dae_residual(whirl_rod *rod, const whirl_dyn_config *c, double 
                               const double *y, const double *yp, double *r)
 {
   const int n = whirl_rod_size(rod);
-  tdae d = {rod, c, n, NULL, NULL};
+  const whirl_dyn_config cc = as_torque(c);
+  tdae d = {rod, &cc, n, NULL, NULL};
   return tdae_res(&d, t, y, yp, r);
 }
 
@@ -258,7 +264,8 @@ int whirl_torque_dae_jacobian(whirl_rod *rod, const whirl_dyn_config *c, double 
                               const double *y, const double *yp, whirl_bordered *jac)
 {
   const int n = whirl_rod_size(rod);
-  tdae d = {rod, c, n, malloc((size_t)n * sizeof *d.r1), malloc((size_t)n * sizeof *d.gyp)};
+  const whirl_dyn_config cc = as_torque(c);
+  tdae d = {rod, &cc, n, malloc((size_t)n * sizeof *d.r1), malloc((size_t)n * sizeof *d.gyp)};
   const int st = d.r1 && d.gyp ? tdae_jac(&d, t, cj, y, yp, jac) : WHIRL_ENOMEM;
   free(d.r1);
   free(d.gyp);
@@ -331,80 +338,194 @@ static int presteps(whirl_rod *rod, const whirl_dyn_config *c, double *yy, doubl
   return st;
 }
 
+/* ---- the integrators behind whirl_dyn_loop ----------------------------- */
+
+/* IDA with the bordered solver: unknowns (y, phi, Omega) in s->y, s->yp. */
+typedef struct {
+  tdae d;
+  whirl_dae *dae;
+  double *yy, *yp, *id;
+  double t;
+  int started; /* presteps done, IDA set up */
+} torque_ida;
+
+static int tida_start(torque_ida *w)
+{
+  const whirl_dyn_config *c = w->d.c;
+  whirl_rod *rod = w->d.rod;
+  const int n = w->d.n, bw = whirl_rod_bandwidth(rod);
+  int st;
+  if (!w->started) {
+    double om = w->yy[n + 1], ph = w->yy[n];
+    if ((st = presteps(rod, c, w->yy, w->yp, &om, &ph, &w->t)) != WHIRL_OK) {
+      return st;
+    }
+  }
+  whirl_rod_ids(rod, w->id);
+  w->id[n] = 1;     /* phi */
+  w->id[n + 1] = 0; /* Omega */
+  whirl_dae_problem p = {n + 2,  bw,      bw,      tdae_res, NULL,   &w->d,        w->id,
+                         c->rtol, c->atol, 1e3, 500000, tdae_describe, tdae_jac};
+  if ((w->dae = whirl_dae_alloc(&p, w->t, w->yy, w->yp)) == NULL ||
+      whirl_dae_set_init_step(w->dae, prestep(c)) != WHIRL_OK) {
+    char why[512]; /* the message is rewritten from itself: copy it first */
+    snprintf(why, sizeof why, "%s", whirl_error_message());
+    return whirl_error_set(WHIRL_ENUMERIC, "torque run: cannot set up IDA (%s)", why);
+  }
+  w->started = 1;
+  return WHIRL_OK;
+}
+
+static int tida_advance(void *self, double tout, double *t)
+{
+  torque_ida *w = self;
+  int st = w->dae == NULL ? tida_start(w) : WHIRL_OK;
+  while (st == WHIRL_OK && w->t < tout * (1 - 1e-14)) {
+    st = whirl_dae_advance(w->dae, tout, fmin(tout, whirl_dyn_next_stop(w->d.c, w->t)), &w->t,
+                           w->yy, w->yp);
+  }
+  *t = w->t;
+  return st;
+}
+
+static void tida_frame(void *self, double t, whirl_dyn_frame *f)
+{
+  torque_ida *w = self;
+  const int n = w->d.n;
+  *f = (whirl_dyn_frame){t, w->yy[n], w->yy[n + 1], w->yy, w->yp, 0, applied(w->d.c, t), n + 2};
+}
+
+static const whirl_dyn_integrator tida_integrator = {
+    "SUNDIALS IDA (BDF), bordered banded LU (LAPACK)", tida_advance, tida_frame};
+
+/* Backward Euler of fixed step c->step (halved where Newton fails); the
+ * last step before an output time is shortened to land on it. */
+typedef struct {
+  torq w;
+  torque_law law;
+  double *y, omega, phi, t, h;
+  long steps;
+} torque_euler;
+
+static int euler_advance(void *self, double tout, double *t)
+{
+  torque_euler *e = self;
+  while (e->t < tout * (1 - 1e-14)) {
+    const double left = tout - e->t, h = left <= e->h * (1 + 1e-9) ? left : e->h;
+    if (adaptive_step(&e->w, &e->law, e->t, h, e->y, &e->omega, &e->phi, 0) != 0) {
+      *t = e->t;
+      return whirl_error_set(WHIRL_ENUMERIC,
+                             "torque run: Newton failed at t = %.6g tau even with steps of %.3g "
+                             "tau",
+                             e->t + h, h / 4096);
+    }
+    e->t = h == left ? tout : e->t + h;
+    e->steps++;
+  }
+  *t = e->t;
+  return WHIRL_OK;
+}
+
+static void euler_frame(void *self, double t, whirl_dyn_frame *f)
+{
+  torque_euler *e = self;
+  *f = (whirl_dyn_frame){t,   e->phi, e->omega, e->y, e->w.yp, 0, torque_at(&e->law, t),
+                         e->w.n};
+}
+
+static const whirl_dyn_integrator euler_integrator = {
+    "backward Euler (fixed step, halved where Newton fails), bordered LU", euler_advance,
+    euler_frame};
+
+int whirl_torque_integrate(whirl_rod *rod, const whirl_dyn_config *c0, whirl_dyn_state *s,
+                           whirl_dyn_output out, void *ctx, whirl_dyn_stats *stats,
+                           const char **integrator)
+{
+  const whirl_dyn_config cc = as_torque(c0), *c = &cc;
+  const int n = whirl_rod_size(rod);
+  int st;
+  *stats = (whirl_dyn_stats){0};
+  stats->t_final = c->t_start;
+  if (c->step > 0) {
+    torque_euler e = {{0}, {0, 0, c}, s->y, s->omega, s->phi, c->t_start, c->step, 0};
+    *integrator = euler_integrator.name;
+    if ((st = torq_alloc(&e.w, rod)) == WHIRL_OK) {
+      memset(e.w.yp, 0, (size_t)n * sizeof *e.w.yp); /* frame 0: no rates yet */
+      st = whirl_dyn_loop(rod, c, &euler_integrator, &e, out, ctx, stats);
+      memcpy(s->yp, e.w.yp, (size_t)n * sizeof *s->yp);
+    }
+    stats->dae.steps = e.steps;
+    s->omega = e.omega;
+    s->phi = e.phi;
+    torq_free(&e.w);
+    return st;
+  }
+  torque_ida w = {{rod, c, n, malloc((size_t)n * sizeof(double)), malloc((size_t)n * sizeof(double))},
+                  NULL, s->y, s->yp, malloc(((size_t)n + 2) * sizeof(double)), c->t_start,
+                  s->have_yp};
+  *integrator = tida_integrator.name;
+  if (!w.d.r1 || !w.d.gyp || !w.id) {
+    st = whirl_error_set(WHIRL_ENOMEM, "torque run: no memory for %d unknowns", n + 2);
+  } else {
+    if (!s->have_yp) { /* the given state; its rate is balanced by the presteps */
+      memset(s->yp, 0, ((size_t)n + 2) * sizeof *s->yp);
+      s->y[n] = s->phi;
+      s->y[n + 1] = s->omega;
+    }
+    st = whirl_dyn_loop(rod, c, &tida_integrator, &w, out, ctx, stats);
+  }
+  if (w.dae != NULL) {
+    whirl_dae_get_stats(w.dae, &stats->dae);
+    if (!s->have_yp) {
+      stats->dae.steps += 2; /* the presteps */
+    }
+  }
+  s->phi = s->y[n];
+  s->omega = s->y[n + 1];
+  whirl_dae_free(w.dae);
+  free(w.d.r1);
+  free(w.d.gyp);
+  free(w.id);
+  return st;
+}
+
+/* whirl_torque_dae_run's frames in the older form. */
+typedef struct {
+  whirl_torque_output out;
+  void *ctx;
+} old_out;
+
+static int to_old(void *ctx, const whirl_dyn_frame *f)
+{
+  const old_out *o = ctx;
+  whirl_torque_frame g = {f->t, f->omega, f->y, f->torque, f->phi, f->yp};
+  return o->out(o->ctx, &g);
+}
+
 int whirl_torque_dae_run(whirl_rod *rod, const whirl_dyn_config *c, double *y, double *omega,
                          double *phi, whirl_torque_output out, void *ctx, whirl_dyn_stats *stats)
 {
-  const int n = whirl_rod_size(rod), bw = whirl_rod_bandwidth(rod), m = n + 2;
-  double *yy = calloc((size_t)m, sizeof *yy), *yp = calloc((size_t)m, sizeof *yp);
-  double *id = malloc((size_t)m * sizeof *id);
-  tdae d = {rod, c, n, malloc((size_t)n * sizeof *d.r1), malloc((size_t)n * sizeof *d.gyp)};
-  whirl_dyn_stats s = {0};
-  whirl_dae *dae = NULL;
-  int st = WHIRL_OK;
-  if (!yy || !yp || !id || !d.r1 || !d.gyp) {
-    st = whirl_error_set(WHIRL_ENOMEM, "torque run: no memory for %d unknowns", m);
-    goto done;
+  const int n = whirl_rod_size(rod);
+  whirl_dyn_config cc = as_torque(c);
+  whirl_dyn_state s = {calloc((size_t)n + 2, sizeof(double)), calloc((size_t)n + 2, sizeof(double)),
+                       0, *omega, *phi};
+  whirl_dyn_stats ds = {0};
+  const char *name;
+  int st;
+  if (s.y == NULL || s.yp == NULL) {
+    st = whirl_error_set(WHIRL_ENOMEM, "torque run: no memory for %d unknowns", n + 2);
+  } else {
+    memcpy(s.y, y, (size_t)n * sizeof *y);
+    old_out o = {out, ctx};
+    st = whirl_torque_integrate(rod, &cc, &s, out ? to_old : NULL, &o, &ds, &name);
+    memcpy(y, s.y, (size_t)n * sizeof *y);
+    *omega = s.omega;
+    *phi = s.phi;
   }
-  memcpy(yy, y, (size_t)n * sizeof *y);
-  double t = c->t_start;
-  if (out != NULL && !c->resumed) { /* the given state; its rate is not yet balanced */
-    whirl_torque_frame f = {t, *omega, yy, whirl_dyn_rate(c, t), *phi, NULL};
-    if (out(ctx, &f)) {
-      goto done;
-    }
-  }
-  if (c->t_end - t <= 1e-12 * fabs(c->t_end)) { /* nothing to integrate (a finished run resumed) */
-    s.t_final = t;
-    goto done;
-  }
-  if ((st = presteps(rod, c, yy, yp, omega, phi, &t)) != WHIRL_OK) {
-    goto done;
-  }
-  whirl_rod_ids(rod, id);
-  id[n] = 1;     /* phi */
-  id[n + 1] = 0; /* Omega */
-  whirl_dae_problem p = {m,  bw,      bw,      tdae_res, NULL,   &d,           id,
-                         c->rtol, c->atol, 1e3, 500000, tdae_describe, tdae_jac};
-  if ((dae = whirl_dae_alloc(&p, t, yy, yp)) == NULL ||
-      whirl_dae_set_init_step(dae, prestep(c)) != WHIRL_OK) {
-    char why[512]; /* the message is rewritten from itself: copy it first */
-    snprintf(why, sizeof why, "%s", whirl_error_message());
-    st = whirl_error_set(WHIRL_ENUMERIC, "torque run: cannot set up IDA (%s)", why);
-    goto done;
-  }
-  int stop = 0;
-  const double last_kink = c->nsched > 0 ? c->sched_t[c->nsched - 1] : 0;
-  const int k0 = 1 + (int)floor(c->t_start / c->interval * (1 + 1e-12));
-  for (int k = k0; !stop && st == WHIRL_OK && t < c->t_end; k++) {
-    const double tout = fmin(c->t_end, k * c->interval);
-    while (st == WHIRL_OK && t < tout * (1 - 1e-14)) {
-      st = whirl_dae_advance(dae, tout, fmin(tout, whirl_dyn_next_stop(c, t)), &t, yy, yp);
-    }
-    if (st == WHIRL_OK && out != NULL) {
-      whirl_torque_frame f = {t, yy[n + 1], yy, whirl_dyn_rate(c, t), yy[n], yp};
-      stop = out(ctx, &f);
-    }
-    if (st == WHIRL_OK && c->steady_tol > 0 && t >= last_kink &&
-        whirl_dyn_unsteadiness(rod, yy[n + 1], yy, yp) <= c->steady_tol) {
-      s.steady = 1;
-      break;
-    }
-  }
-  whirl_dae_get_stats(dae, &s.dae);
-  s.dae.steps += 2; /* the presteps */
-  s.t_final = t;
-  memcpy(y, yy, (size_t)n * sizeof *y);
-  *omega = yy[n + 1];
-  *phi = yy[n];
-done:
   if (stats) {
-    *stats = s;
+    *stats = ds;
   }
-  whirl_dae_free(dae);
-  free(yy);
-  free(yp);
-  free(id);
-  free(d.r1);
-  free(d.gyp);
+  free(s.y);
+  free(s.yp);
   return st;
 }

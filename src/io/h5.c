@@ -14,6 +14,7 @@
 #include <hdf5.h>
 
 #include <errno.h>
+#include <fcntl.h>
 #include <stdarg.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -26,13 +27,23 @@
 #define CHUNK_MAX 1048576     /* bytes: the largest chunk */
 #define DEFLATE_LEVEL 4
 #define REASON_MAX 256
+#define CHUNK_ELEMENTS 4096   /* doubles in a chunk of an extendable dataset (32 KiB) */
+/* bounds of the file space around an extendable dataset's chunks: an index
+ * entry per chunk (a B-tree record, ~40 bytes, and its share of the node)
+ * and the dataset's header with its two attributes (~1 KiB) */
+#define CHUNK_INDEX_BYTES 256
+#define DATASET_HEADER_BYTES 4096
 
 struct whirl_h5 {
   hid_t file;    /* the open temporary file */
   char *path;    /* final path */
   char *tmp;     /* temporary path */
   int published; /* renamed to the final path already (whirl_h5_publish) */
+  int reserve;   /* fd of an unlinked file holding reserved disk space, or -1 */
+  int failed;    /* a write or flush has failed (the reserve is then released) */
 };
+
+static void release_reserve(whirl_h5 *h);
 
 /* ---- errors ------------------------------------------------------------ */
 
@@ -55,12 +66,22 @@ static herr_t reason_cb(unsigned n, const H5E_error2_t *e, void *data)
   return 0;
 }
 
-/* HDF5's reason for the last failure, on one line ("" if none). */
+/* HDF5's reason for the last failure, on one line ("" if none); a failed
+ * system call (HDF5 reports "..., errno = 28, error message = '...', ...")
+ * becomes its strerror text, e.g. "No space left on device". */
 static void reason(char *buf)
 {
   buf[0] = '\0';
   if (H5Ewalk2(H5E_DEFAULT, H5E_WALK_UPWARD, reason_cb, buf) < 0) {
     buf[0] = '\0';
+  }
+  const char *e = strstr(buf, "errno = ");
+  int code = 0;
+  if (e != NULL && sscanf(e, "errno = %d", &code) == 1 && code > 0) {
+    char what[64];
+    const char *comma = strchr(buf, ',');
+    snprintf(what, sizeof what, "%.*s", comma ? (int)(comma - buf) : 40, buf);
+    snprintf(buf, REASON_MAX, "%s: %s", what, strerror(code));
   }
   for (char *c = buf; *c != '\0'; c++) {
     if (*c == '\n' || *c == '\r') {
@@ -76,7 +97,7 @@ static int h5_fail(const char *file, const char *obj, const char *fmt, ...)
 
 static int h5_fail(const char *file, const char *obj, const char *fmt, ...)
 {
-  char what[256], why[REASON_MAX];
+  char what[256], why[REASON_MAX + 64];
   va_list ap;
   reason(why);
   va_start(ap, fmt);
@@ -295,14 +316,16 @@ static int attr_on(whirl_h5 *h, const char *obj, const char *name, hid_t type, c
   return status;
 }
 
+static int failing(whirl_h5 *h, int status);
+
 int whirl_h5_attr_double(whirl_h5 *h, const char *obj, const char *name, double v)
 {
-  return attr_on(h, obj, name, H5T_NATIVE_DOUBLE, &v);
+  return failing(h, attr_on(h, obj, name, H5T_NATIVE_DOUBLE, &v));
 }
 
 int whirl_h5_attr_int(whirl_h5 *h, const char *obj, const char *name, long v)
 {
-  return attr_on(h, obj, name, H5T_NATIVE_LONG, &v);
+  return failing(h, attr_on(h, obj, name, H5T_NATIVE_LONG, &v));
 }
 
 int whirl_h5_attr_string(whirl_h5 *h, const char *obj, const char *name, const char *v)
@@ -311,19 +334,24 @@ int whirl_h5_attr_string(whirl_h5 *h, const char *obj, const char *name, const c
     WHIRL_FAIL(WHIRL_EINVAL, "whirl_h5_attr_string: %s: %s: NULL value",
                obj != NULL ? obj : "(null)", name != NULL ? name : "(null)");
   }
-  return attr_on(h, obj, name, H5I_INVALID_HID, v);
+  return failing(h, attr_on(h, obj, name, H5I_INVALID_HID, v));
 }
 
 /* ---- datasets (writing) ------------------------------------------------ */
 
 /* Check the arguments of whirl_h5_write; set hd and the element count *n. */
 static int write_args(const whirl_h5 *h, const char *path, int rank, const size_t *dims,
-                      const double *data, hsize_t *hd, size_t *n)
+                      const double *data, const char *units, const char *description,
+                      hsize_t *hd, size_t *n)
 {
   if (h == NULL || !nonempty(path) || data == NULL || rank < 0 || rank > MAX_RANK ||
       (rank > 0 && dims == NULL)) {
     WHIRL_FAIL(WHIRL_EINVAL, "whirl_h5_write: %s: need a handle, a path, data and rank 0..%d",
                path != NULL ? path : "(null)", MAX_RANK);
+  }
+  if (!nonempty(units) || !nonempty(description)) {
+    WHIRL_FAIL(WHIRL_EINVAL, "whirl_h5_write: %s: every dataset needs units and a description",
+               path);
   }
   *n = 1;
   for (int i = 0; i < rank; i++) {
@@ -429,10 +457,8 @@ static int dataset_fill(const whirl_h5 *h, const char *path, hid_t d, size_t n,
   if (n > 0 && H5Dwrite(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0) {
     return h5_fail(h->path, path, "cannot write dataset");
   }
-  if (units != NULL) {
-    status = attr_put_string(h, path, d, "units", units);
-  }
-  if (description != NULL && status == WHIRL_OK) {
+  status = attr_put_string(h, path, d, "units", units);
+  if (status == WHIRL_OK) {
     status = attr_put_string(h, path, d, "description", description);
   }
   return status;
@@ -455,13 +481,34 @@ static int dataset_write(const whirl_h5 *h, const char *path, hid_t space, hid_t
   return status;
 }
 
+static int write_new(whirl_h5 *h, const char *path, int rank, const size_t *dims,
+                     const double *data, const char *units, const char *description);
+static int space_count(const char *file, const char *obj, hid_t space, size_t *n);
+
+/* A failed write or flush: the reserve goes, so that what follows (undoing
+ * the failed step, closing) has room. */
+static int failing(whirl_h5 *h, int status)
+{
+  if (status == WHIRL_EIO && h != NULL) {
+    h->failed = 1;
+    release_reserve(h);
+  }
+  return status;
+}
+
 int whirl_h5_write(whirl_h5 *h, const char *path, int rank, const size_t *dims,
                    const double *data, const char *units, const char *description)
+{
+  return failing(h, write_new(h, path, rank, dims, data, units, description));
+}
+
+static int write_new(whirl_h5 *h, const char *path, int rank, const size_t *dims,
+                     const double *data, const char *units, const char *description)
 {
   hsize_t hd[MAX_RANK];
   hid_t space, dcpl;
   size_t n = 0;
-  int status = write_args(h, path, rank, dims, data, hd, &n);
+  int status = write_args(h, path, rank, dims, data, units, description, hd, &n);
   if (status == WHIRL_OK) {
     status = space_make(h, path, rank, hd, &space);
   }
@@ -483,8 +530,17 @@ int whirl_h5_write(whirl_h5 *h, const char *path, int rank, const size_t *dims,
 
 /* ---- the file ---------------------------------------------------------- */
 
+static void release_reserve(whirl_h5 *h)
+{
+  if (h->reserve >= 0) {
+    (void)close(h->reserve);
+    h->reserve = -1;
+  }
+}
+
 static void handle_free(whirl_h5 *h)
 {
+  release_reserve(h);
   free(h->path);
   free(h->tmp);
   free(h);
@@ -508,6 +564,7 @@ static int handle_alloc(const char *path, whirl_h5 **out)
   memcpy(h->path, path, strlen(path) + 1);
   snprintf(h->tmp, cap, "%s.tmp.%ld", path, (long)getpid());
   h->file = H5I_INVALID_HID;
+  h->reserve = -1;
   *out = h;
   return WHIRL_OK;
 }
@@ -591,6 +648,20 @@ int whirl_h5_create(whirl_h5 **out, const char *path)
   return WHIRL_OK;
 }
 
+/* Close h's file, the reserve first (its room is for this last flush).
+ * H5F_CLOSE_STRONG (fapl_make) closes every object of the file with it. */
+static int close_file(whirl_h5 *h)
+{
+  release_reserve(h);
+  if (h->file < 0) {
+    return WHIRL_OK;
+  }
+  const herr_t e = H5Fclose(h->file);
+  h->file = H5I_INVALID_HID;
+  return e < 0 ? h5_fail(h->path, "/", "cannot close %s", h->published ? h->path : h->tmp)
+               : WHIRL_OK;
+}
+
 int whirl_h5_commit(whirl_h5 *h)
 {
   int status = WHIRL_OK;
@@ -598,8 +669,7 @@ int whirl_h5_commit(whirl_h5 *h)
     WHIRL_FAIL(WHIRL_EINVAL, "whirl_h5_commit: NULL handle");
   }
   (void)quiet();
-  if (H5Fclose(h->file) < 0) {
-    status = h5_fail(h->path, "/", "cannot close %s", h->tmp);
+  if ((status = close_file(h)) != WHIRL_OK) {
     if (!h->published) {
       unlink(h->tmp);
     }
@@ -617,7 +687,7 @@ void whirl_h5_abort(whirl_h5 *h)
     return;
   }
   (void)quiet();
-  (void)H5Fclose(h->file);
+  (void)close_file(h);
   if (!h->published) {
     unlink(h->tmp);
   }
@@ -626,13 +696,49 @@ void whirl_h5_abort(whirl_h5 *h)
 
 /* ---- growing files (long runs) ----------------------------------------- */
 
+int whirl_h5_reserve(whirl_h5 *h, size_t bytes)
+{
+  const char *name = h->published ? h->path : h->tmp;
+  const char *slash = strrchr(name, '/');
+  char dir[4096];
+  snprintf(dir, sizeof dir, "%.*s", slash ? (int)(slash - name) + 1 : 1, slash ? name : ".");
+  release_reserve(h);
+  if (bytes == 0) {
+    return WHIRL_OK;
+  }
+#ifdef O_TMPFILE
+  h->reserve = open(dir, O_TMPFILE | O_RDWR, 0600);
+#endif
+  if (h->reserve < 0) { /* no O_TMPFILE here: a named file, unlinked at once */
+    char tmpl[4200];
+    snprintf(tmpl, sizeof tmpl, "%s.reserve.XXXXXX", name);
+    h->reserve = mkstemp(tmpl);
+    if (h->reserve >= 0) {
+      unlink(tmpl);
+    }
+  }
+  if (h->reserve < 0) {
+    WHIRL_FAIL(WHIRL_EIO, "%s: cannot reserve disk space beside it: %s", h->path, strerror(errno));
+  }
+  const int e = posix_fallocate(h->reserve, 0, (off_t)bytes);
+  if (e != 0) {
+    release_reserve(h);
+    WHIRL_FAIL(WHIRL_EIO, "%s: cannot reserve %zu bytes beside it: %s", h->path, bytes,
+               strerror(e));
+  }
+  return WHIRL_OK;
+}
+
+int whirl_h5_failed(const whirl_h5 *h) { return h->failed; }
+
 int whirl_h5_publish(whirl_h5 *h)
 {
   if (h->published) {
     return WHIRL_OK;
   }
+  (void)quiet();
   if (H5Fflush(h->file, H5F_SCOPE_GLOBAL) < 0) {
-    return h5_fail(h->path, "/", "cannot flush");
+    return failing(h, h5_fail(h->path, "/", "cannot flush"));
   }
   if (rename(h->tmp, h->path) != 0) {
     WHIRL_FAIL(WHIRL_EIO, "%s: cannot rename %s to it: %s", h->path, h->tmp, strerror(errno));
@@ -643,8 +749,9 @@ int whirl_h5_publish(whirl_h5 *h)
 
 int whirl_h5_flush(whirl_h5 *h)
 {
+  (void)quiet();
   if (H5Fflush(h->file, H5F_SCOPE_GLOBAL) < 0) {
-    return h5_fail(h->path, "/", "cannot flush");
+    return failing(h, h5_fail(h->path, "/", "cannot flush"));
   }
   return WHIRL_OK;
 }
@@ -675,104 +782,231 @@ int whirl_h5_open_append(whirl_h5 **out, const char *path)
   return WHIRL_OK;
 }
 
-/* Rows of an extendable dataset: dims[0] grows, the others as given. */
-int whirl_h5_append(whirl_h5 *h, const char *path, int rank, const size_t *row_dims,
-                    const double *rows, size_t nrows, const char *units, const char *description)
+/* Create the empty extendable dataset `path` (rank, rows of row_dims), with
+ * its units and description. */
+static int extendable_create(whirl_h5 *h, const char *path, int rank, const hsize_t *dims,
+                             const char *units, const char *description)
 {
-  hsize_t dims[4], maxd[4], chunk[4], start[4] = {0}, count[4];
-  if (rank < 1 || rank > 4 || nrows == 0) {
-    return nrows == 0 ? WHIRL_OK : whirl_error_set(WHIRL_EINVAL, "%s: append: rank %d", path, rank);
-  }
+  hsize_t zero[MAX_RANK], maxd[MAX_RANK], chunk[MAX_RANK];
   size_t row = 1;
   for (int k = 1; k < rank; k++) {
-    dims[k] = maxd[k] = chunk[k] = count[k] = row_dims[k - 1];
-    row *= row_dims[k - 1];
+    zero[k] = maxd[k] = chunk[k] = dims[k];
+    row *= (size_t)dims[k];
   }
-  int found = 0;
-  int st = path_find(h->file, h->path, path, &found);
+  zero[0] = 0;
+  maxd[0] = H5S_UNLIMITED;
+  chunk[0] = row > CHUNK_ELEMENTS ? 1 : CHUNK_ELEMENTS / row;
+  hid_t space = H5Screate_simple(rank, zero, maxd), dcpl = H5Pcreate(H5P_DATASET_CREATE);
+  hid_t lcpl = H5I_INVALID_HID, d = H5I_INVALID_HID;
+  int st = WHIRL_OK;
+  if (space < 0 || dcpl < 0 || H5Pset_chunk(dcpl, rank, chunk) < 0) {
+    st = h5_fail(h->path, path, "cannot set up an extendable dataset");
+  } else if ((st = lcpl_make(h, path, &lcpl)) == WHIRL_OK) {
+    d = H5Dcreate2(h->file, path, H5T_NATIVE_DOUBLE, space, lcpl, dcpl, H5P_DEFAULT);
+    if (d < 0) {
+      st = h5_fail(h->path, path, "cannot create");
+    } else {
+      st = attr_put_string(h, path, d, "units", units);
+      if (st == WHIRL_OK) {
+        st = attr_put_string(h, path, d, "description", description);
+      }
+      if (H5Dclose(d) < 0 && st == WHIRL_OK) {
+        st = h5_fail(h->path, path, "cannot close");
+      }
+    }
+  }
+  if (lcpl >= 0 && H5Pclose(lcpl) < 0 && st == WHIRL_OK) {
+    st = h5_fail(h->path, path, "cannot close a property list");
+  }
+  if (dcpl >= 0 && H5Pclose(dcpl) < 0 && st == WHIRL_OK) {
+    st = h5_fail(h->path, path, "cannot close a property list");
+  }
+  if (space >= 0 && H5Sclose(space) < 0 && st == WHIRL_OK) {
+    st = h5_fail(h->path, path, "cannot close a dataspace");
+  }
+  return st;
+}
+
+/* nrows rows at the end of open dataset d (extended for them). */
+static int rows_write(whirl_h5 *h, const char *path, hid_t d, int rank, const hsize_t *row,
+                      const double *rows, size_t nrows)
+{
+  hsize_t dims[MAX_RANK], start[MAX_RANK] = {0}, count[MAX_RANK];
+  hid_t fs = H5Dget_space(d), ms = H5I_INVALID_HID;
+  int st = WHIRL_OK;
+  if (fs < 0 || H5Sget_simple_extent_ndims(fs) != rank ||
+      H5Sget_simple_extent_dims(fs, dims, NULL) < 0) {
+    st = fs < 0 ? h5_fail(h->path, path, "cannot open for appending")
+                : whirl_error_set(WHIRL_EIO, "%s: %s: not of rank %d", h->path, path, rank);
+  }
+  for (int k = 1; k < rank && st == WHIRL_OK; k++) {
+    if (dims[k] != row[k]) {
+      st = whirl_error_set(WHIRL_EIO, "%s: %s: rows of another shape", h->path, path);
+    }
+    count[k] = row[k];
+  }
+  if (fs >= 0 && H5Sclose(fs) < 0 && st == WHIRL_OK) {
+    st = h5_fail(h->path, path, "cannot close a dataspace");
+  }
+  fs = H5I_INVALID_HID;
   if (st != WHIRL_OK) {
     return st;
   }
-  hid_t d;
-  if (!found) {
-    dims[0] = 0;
-    maxd[0] = H5S_UNLIMITED;
-    chunk[0] = row > 4096 ? 1 : 4096 / row;
-    hid_t space = H5Screate_simple(rank, dims, maxd), dcpl = H5Pcreate(H5P_DATASET_CREATE);
-    hid_t lcpl;
-    if (space < 0 || dcpl < 0 || H5Pset_chunk(dcpl, rank, chunk) < 0 ||
-        lcpl_make(h, path, &lcpl) != WHIRL_OK) {
-      return h5_fail(h->path, path, "cannot set up an extendable dataset");
-    }
-    d = H5Dcreate2(h->file, path, H5T_NATIVE_DOUBLE, space, lcpl, dcpl, H5P_DEFAULT);
-    (void)H5Pclose(lcpl);
-    (void)H5Pclose(dcpl);
-    (void)H5Sclose(space);
-    if (d < 0) {
-      return h5_fail(h->path, path, "cannot create");
-    }
-    (void)H5Dclose(d);
-    if ((units && (st = whirl_h5_attr_string(h, path, "units", units))) ||
-        (description && (st = whirl_h5_attr_string(h, path, "description", description)))) {
-      return st;
-    }
-  }
-  d = H5Dopen2(h->file, path, H5P_DEFAULT);
-  hid_t fs = d >= 0 ? H5Dget_space(d) : H5I_INVALID_HID;
-  if (d < 0 || fs < 0 || H5Sget_simple_extent_dims(fs, dims, NULL) < 0) {
-    return h5_fail(h->path, path, "cannot open for appending");
-  }
-  (void)H5Sclose(fs);
   start[0] = dims[0];
   dims[0] += nrows;
   count[0] = nrows;
-  int ok = H5Dset_extent(d, dims) >= 0;
-  fs = ok ? H5Dget_space(d) : H5I_INVALID_HID;
-  hid_t ms = H5Screate_simple(rank, count, NULL);
-  ok = ok && fs >= 0 && ms >= 0 &&
-       H5Sselect_hyperslab(fs, H5S_SELECT_SET, start, NULL, count, NULL) >= 0 &&
-       H5Dwrite(d, H5T_NATIVE_DOUBLE, ms, fs, H5P_DEFAULT, rows) >= 0;
-  if (ms >= 0) {
-    (void)H5Sclose(ms);
+  if (H5Dset_extent(d, dims) < 0 || (fs = H5Dget_space(d)) < 0 ||
+      (ms = H5Screate_simple(rank, count, NULL)) < 0 ||
+      H5Sselect_hyperslab(fs, H5S_SELECT_SET, start, NULL, count, NULL) < 0 ||
+      H5Dwrite(d, H5T_NATIVE_DOUBLE, ms, fs, H5P_DEFAULT, rows) < 0) {
+    st = h5_fail(h->path, path, "cannot append %zu rows", nrows);
   }
-  if (fs >= 0) {
-    (void)H5Sclose(fs);
+  if (ms >= 0 && H5Sclose(ms) < 0 && st == WHIRL_OK) {
+    st = h5_fail(h->path, path, "cannot close a dataspace");
   }
-  (void)H5Dclose(d);
-  return ok ? WHIRL_OK : h5_fail(h->path, path, "cannot append %zu rows", nrows);
+  if (fs >= 0 && H5Sclose(fs) < 0 && st == WHIRL_OK) {
+    st = h5_fail(h->path, path, "cannot close a dataspace");
+  }
+  return st;
+}
+
+static int append(whirl_h5 *h, const char *path, int rank, const size_t *row_dims,
+                  const double *rows, size_t nrows, const char *units, const char *description)
+{
+  hsize_t row[MAX_RANK] = {0};
+  if (h == NULL || !nonempty(path) || rank < 1 || rank > MAX_RANK || (rank > 1 && !row_dims) ||
+      (nrows > 0 && rows == NULL)) {
+    WHIRL_FAIL(WHIRL_EINVAL, "%s: append: need a handle, rows and rank 1..%d",
+               path ? path : "(null)", MAX_RANK);
+  }
+  if (!nonempty(units) || !nonempty(description)) {
+    WHIRL_FAIL(WHIRL_EINVAL, "%s: append: every dataset needs units and a description", path);
+  }
+  for (int k = 1; k < rank; k++) {
+    row[k] = row_dims[k - 1];
+  }
+  int found = 0;
+  int st = quiet();
+  if (st == WHIRL_OK) {
+    st = path_find(h->file, h->path, path, &found);
+  }
+  if (st == WHIRL_OK && !found) {
+    st = extendable_create(h, path, rank, row, units, description);
+  }
+  if (st != WHIRL_OK || nrows == 0) {
+    return st;
+  }
+  hid_t d = H5Dopen2(h->file, path, H5P_DEFAULT);
+  if (d < 0) {
+    return h5_fail(h->path, path, "cannot open for appending");
+  }
+  st = rows_write(h, path, d, rank, row, rows, nrows);
+  /* closing writes the dataset's cached chunks: it fails when they cannot be */
+  if (H5Dclose(d) < 0 && st == WHIRL_OK) {
+    st = h5_fail(h->path, path, "cannot write %zu rows", nrows);
+  }
+  return st;
+}
+
+int whirl_h5_append(whirl_h5 *h, const char *path, int rank, const size_t *row_dims,
+                    const double *rows, size_t nrows, const char *units, const char *description)
+{
+  return failing(h, append(h, path, rank, row_dims, rows, nrows, units, description));
+}
+
+size_t whirl_h5_append_bound(size_t row, size_t rows)
+{
+  /* whole chunks (extendable_create's shape), each with its index entry */
+  const size_t cr = row > CHUNK_ELEMENTS ? 1 : CHUNK_ELEMENTS / (row > 0 ? row : 1);
+  const size_t chunks = (rows + cr - 1) / cr;
+  return chunks * (cr * row * sizeof(double) + CHUNK_INDEX_BYTES) + DATASET_HEADER_BYTES;
 }
 
 /* Cut an extendable dataset back to nrows rows. */
 int whirl_h5_truncate(whirl_h5 *h, const char *path, size_t nrows)
 {
-  hsize_t dims[4];
+  hsize_t dims[MAX_RANK];
+  (void)quiet();
   hid_t d = H5Dopen2(h->file, path, H5P_DEFAULT);
   hid_t fs = d >= 0 ? H5Dget_space(d) : H5I_INVALID_HID;
-  const int rank = fs >= 0 ? H5Sget_simple_extent_dims(fs, dims, NULL) : -1;
-  int ok = rank >= 1;
+  const int rank = fs >= 0 ? H5Sget_simple_extent_ndims(fs) : -1;
+  int ok = rank >= 1 && rank <= MAX_RANK && H5Sget_simple_extent_dims(fs, dims, NULL) >= 0;
   if (ok && dims[0] > nrows) {
     dims[0] = nrows;
     ok = H5Dset_extent(d, dims) >= 0;
   }
-  if (fs >= 0) {
-    (void)H5Sclose(fs);
+  if (fs >= 0 && H5Sclose(fs) < 0) {
+    ok = 0;
   }
-  if (d >= 0) {
-    (void)H5Dclose(d);
+  if (d >= 0 && H5Dclose(d) < 0) {
+    ok = 0;
   }
-  return ok ? WHIRL_OK : h5_fail(h->path, path, "cannot truncate");
+  return ok ? WHIRL_OK : failing(h, h5_fail(h->path, path, "cannot truncate"));
 }
 
-/* Write a dataset, replacing one of the same name. */
+/* Overwrite open dataset d's data if it has n elements; *done says so. */
+static int overwrite(whirl_h5 *h, const char *path, hid_t d, size_t n, const double *data,
+                     int *done)
+{
+  hid_t space = H5Dget_space(d);
+  size_t have = 0;
+  int st = space < 0 ? h5_fail(h->path, path, "cannot get dataspace")
+                     : space_count(h->path, path, space, &have);
+  *done = 0;
+  if (st == WHIRL_OK && have == n) {
+    if (n > 0 && H5Dwrite(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0) {
+      return h5_fail(h->path, path, "cannot write dataset");
+    }
+    *done = 1;
+  }
+  return st;
+}
+
+/* Write a dataset, replacing one of the same name: in place when it has
+ * the same number of elements (no new file space: a checkpoint rewritten
+ * every few seconds does not grow the file), else deleted and made anew. */
+static int replace(whirl_h5 *h, const char *path, int rank, const size_t *dims,
+                   const double *data, const char *units, const char *description)
+{
+  hsize_t hd[MAX_RANK];
+  size_t n = 0;
+  int found = 0, done = 0;
+  int st = write_args(h, path, rank, dims, data, units, description, hd, &n);
+  if (st == WHIRL_OK) {
+    st = path_find(h->file, h->path, path, &found);
+  }
+  if (st != WHIRL_OK) {
+    return st;
+  }
+  if (found) {
+    hid_t d = H5Dopen2(h->file, path, H5P_DEFAULT);
+    if (d < 0) {
+      return h5_fail(h->path, path, "cannot open");
+    }
+    st = overwrite(h, path, d, n, data, &done);
+    if (st == WHIRL_OK && done) {
+      st = attr_put_string(h, path, d, "units", units);
+      if (st == WHIRL_OK) {
+        st = attr_put_string(h, path, d, "description", description);
+      }
+    }
+    if (H5Dclose(d) < 0 && st == WHIRL_OK) {
+      st = h5_fail(h->path, path, "cannot close dataset");
+    }
+    if (st != WHIRL_OK || done) {
+      return st;
+    }
+    if (H5Ldelete(h->file, path, H5P_DEFAULT) < 0) {
+      return h5_fail(h->path, path, "cannot replace");
+    }
+  }
+  return write_new(h, path, rank, dims, data, units, description);
+}
+
 int whirl_h5_replace(whirl_h5 *h, const char *path, int rank, const size_t *dims,
                      const double *data, const char *units, const char *description)
 {
-  int found = 0;
-  int st = path_find(h->file, h->path, path, &found);
-  if (st == WHIRL_OK && found && H5Ldelete(h->file, path, H5P_DEFAULT) < 0) {
-    return h5_fail(h->path, path, "cannot replace");
-  }
-  return st != WHIRL_OK ? st : whirl_h5_write(h, path, rank, dims, data, units, description);
+  return failing(h, replace(h, path, rank, dims, data, units, description));
 }
 
 /* ---- reading ----------------------------------------------------------- */
