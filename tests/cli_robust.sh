@@ -61,19 +61,37 @@ assert np.array_equal(a["series/time"][:], b["series/time"][:])
 for k in ["Fz", "Tz", "Txy", "delta", "dtheta"]:
     x, y = a["observables"][k][()], b["observables"][k][()]
     assert abs(x - y) <= 1e-5 * abs(x), (k, x, y)
-assert np.abs(a["series/r"][:] - b["series/r"][:]).max() < 1e-6
 PY
-cp "$TMPD/ref.h5" "$TMPD/ref0.h5"
-expect "resume of a finished file still works" 0 $BIN run --resume "$TMPD/ref.h5"
-expect "and a second time" 0 $BIN run --resume "$TMPD/ref.h5"
-/usr/bin/python3 - "$TMPD/ref0.h5" "$TMPD/ref.h5" <<'PY' && ok "a resumed finished file keeps its frames, once each, and its checkpoint" || bad "resume of a finished file" "changed"
+# positions: the resumed run is as accurate as the uninterrupted one, both
+# measured against a run at rtol 1e-9 (the rtol 1e-6 run's own error is
+# ~3e-6 L here: two valid integrations differ by up to the sum of theirs, so
+# a fixed bound below that would test IDA's step history, not the resume)
+expect "reference at rtol 1e-9" 0 $BIN run $RES --set numerics.rtol=1e-9 -o "$TMPD/fine.h5"
+/usr/bin/python3 - "$TMPD/ref.h5" "$TMPD/k9.h5" "$TMPD/fine.h5" <<'PY' && ok "resumed run as accurate as the uninterrupted one" || bad "resume accuracy" "worse"
 import sys, h5py, numpy as np
-a, b = h5py.File(sys.argv[1], "r"), h5py.File(sys.argv[2], "r")
-ta, tb = a["series/time"][:], b["series/time"][:]
-assert np.array_equal(ta, tb) and np.all(np.diff(tb) > 0), (len(ta), len(tb))
-assert "checkpoint" in b and b["checkpoint"].attrs["t"] == a["checkpoint"].attrs["t"]
-assert np.array_equal(a["series/r"][:], b["series/r"][:]) and b.attrs["complete"] == 1
+a, b, c = [h5py.File(x, "r")["series/r"][:] for x in sys.argv[1:]]
+ea, eb = np.abs(a - c).max(), np.abs(b - c).max()
+# 1.5: the resumed run restarts IDA's history once (order 1, small steps)
+assert eb <= 1.5 * ea + 1e-7, (ea, eb)
+print("  measured: position error vs rtol 1e-9: uninterrupted %.3g L, resumed %.3g L" % (ea, eb))
 PY
+# a finished file is left byte for byte as it is by --resume, which says so
+# and exits 0 (issue 9, defect 7: it continued past a steady stop, and a
+# twisted one failed in Newton and lost complete = 1)
+check_finished() { # NAME FILE
+  cp "$2" "$TMPD/before.h5"
+  expect "$1: resume of the finished file" 0 $BIN run --resume "$2"
+  grep_err "$1: says it is complete" "is complete \(complete = 1\): nothing to resume"
+  cmp -s "$2" "$TMPD/before.h5" && ok "$1: file unchanged (cmp)" || bad "$1: file unchanged" "differs"
+  expect "$1: and a second time" 0 $BIN run --resume "$2"
+  cmp -s "$2" "$TMPD/before.h5" && ok "$1: still unchanged" || bad "$1: still unchanged" "differs"
+}
+check_finished "run to t_end" "$TMPD/ref.h5"
+expect "a run that stops once steady" 0 $BIN run scenes/rod-sp10.ini --set rod.segments=20 -o "$TMPD/steady.h5"
+grep -q '^steady=1' "$ERR" && ok "it stopped on steady_tol" || bad "steady stop" "$(cat "$ERR")"
+check_finished "steady stop" "$TMPD/steady.h5"
+expect "a twisted run that stops once steady" 0 $BIN run scenes/rod-sp1000-twist.ini --set rod.segments=30 -o "$TMPD/twist.h5"
+check_finished "twisted" "$TMPD/twist.h5"
 # a run whose every checkpoint is the first frame (t = 0): resumed, frame 0 stays single
 expect "a short run" 0 $BIN run scenes/rampB-0mm.ini -o "$TMPD/short.h5" --set output.interval=3000
 expect "resumed from its checkpoint" 0 $BIN run --resume "$TMPD/short.h5"

@@ -81,6 +81,88 @@ assert s["torque"].shape == s["time"].shape == s["clamp_rate"].shape
 assert abs(s["torque"][0] - 0.47 * 0.17) < 1e-12 and s["clamp_rate"][-1] > 0
 PY
 
+# /series/tension is the tension, positive when a segment is pulled (issue 9,
+# defect 14: it stored the compression).  Checked against the axial balance
+# of the part of the rod beyond each segment, computed here from positions
+# alone on the steady state (rigid rotation, fluid velocity Omega e_z x x):
+# T_j = -t_j . (f_j/2 + sum_{k>j} f_k), f_k = ds [r t t^T + (I - t t^T)] v_k
+# the drag on edge k (docs/model.md); the bending force across an edge is
+# normal to it (dE/de is), so the axial balance holds the tension alone.
+expect "Sp 10 rod until steady" 0 $BIN run scenes/rod-sp10.ini --set rod.segments=50 -o "$TMPD/sp10.h5"
+/usr/bin/python3 - "$TMPD/sp10.h5" <<'PY' && ok "tension = independent axial balance (sign and value)" || bad "tension" "differs"
+import sys, h5py, numpy as np
+f = h5py.File(sys.argv[1], "r")
+s = f["series"]
+x = s["r"][-1]                                  # (N+1, 3), lab frame, over L
+N = x.shape[0] - 1
+ds = 1.0 / N
+om = s["clamp_rate"][-1] * s.attrs["tau"]       # over 1/tau
+r = f["params"].attrs["drag_ratio"]
+v = om * np.stack([-x[:, 1], x[:, 0], 0 * x[:, 0]], axis=1)
+e = np.diff(x, axis=0)
+t = e / np.linalg.norm(e, axis=1)[:, None]
+vb = 0.5 * (v[1:] + v[:-1])
+vt = np.sum(t * vb, axis=1)[:, None] * t
+fd = ds * (r * vt + vb - vt)
+beyond = np.cumsum(fd[::-1], axis=0)[::-1] - 0.5 * fd
+T = -np.sum(t * beyond, axis=1)
+got = s["tension"][-1]
+# the state is steady to numerics.steady_tol = 1e-6 (|xdot| <= 1e-6 |v|):
+# the drag, so the tension, to ~1e-6 of its scale; 1e-5 leaves a factor 10
+# (measured 3.6e-7)
+assert np.abs(T - got).max() <= 1e-5 * np.abs(T).max(), (np.abs(T - got).max(), T[:3], got[:3])
+# the anchor's segment is compressed at Sp 10 (-0.171 kappa/L^2, N = 50)
+assert got[0] < -0.1 and abs(got[0] - T[0]) < 1e-5
+PY
+
+# every dataset of every kind of file has units and a description (issue 9,
+# defect 13; docs/output.md)
+expect "twisted rod run" 0 $BIN run scenes/rod-sp1000-twist.ini --set rod.segments=20 --set numerics.t_end=40 -o "$TMPD/tw.h5"
+expect "torque run" 0 $BIN run scenes/rampB-0mm.ini --set numerics.t_end=40 -o "$TMPD/tq.h5"
+expect "torque run by Euler" 0 $BIN run scenes/rampB-0mm.ini --set numerics.t_end=40 --set numerics.step=1 -o "$TMPD/tqe.h5"
+expect "actuation A run" 0 $BIN run scenes/actA-sp10.ini --set numerics.t_end=400 -o "$TMPD/pin.h5"
+expect "linear shape file" 0 $BIN linear --sp 10 --shape -o "$TMPD/lin.h5"
+/usr/bin/python3 - "$TMPD/d.h5" "$TMPD/sp10.h5" "$TMPD/tw.h5" "$TMPD/tq.h5" "$TMPD/tqe.h5" "$TMPD/pin.h5" "$TMPD/lin.h5" <<'PY' && ok "every dataset has units and description" || bad "units and description" "missing"
+import sys, h5py
+missing = []
+count = 0
+for name in sys.argv[1:]:
+    f = h5py.File(name, "r")
+    def visit(path, obj):
+        global count
+        if isinstance(obj, h5py.Dataset):
+            count += 1
+            for a in ("units", "description"):
+                v = obj.attrs.get(a)
+                if v is None or len(v) == 0:
+                    missing.append("%s:/%s %s" % (name, path, a))
+    f.visititems(visit)
+assert count > 40 and not missing, (count, missing)
+PY
+
+# a run killed over an earlier file: no XDMF beside it pointing at frames the
+# new file lacks (issue 9, defect 13); a failed one rewrites it
+check_xmf() { # NAME H5 XMF
+  if [ -e "$3" ]; then
+    nx=$(grep -c '<Grid Name="t' "$3")
+    nh=$(/usr/bin/python3 -c "import sys, h5py; print(h5py.File(sys.argv[1], 'r')['series/time'].shape[0])" "$2")
+    [ "$nx" = "$nh" ] && ok "$1: the XDMF lists the file's $nh frames" || bad "$1: stale XDMF" "$nx frames listed, $nh in the file"
+  else
+    ok "$1: no stale XDMF left"
+  fi
+}
+expect "a rod run with its XDMF" 0 $BIN run scenes/rod-sp10.ini --set rod.segments=20 --set numerics.steady_tol=0 -o "$TMPD/x.h5"
+expect "a failed run over it" 1 $BIN run scenes/rod-sp1000.ini --set rod.segments=20 -o "$TMPD/x.h5" --set numerics.rtol=1e-15 --set numerics.atol=1e-20
+check_xmf "failed run" "$TMPD/x.h5" "$TMPD/x.xmf"
+expect "another rod run with its XDMF" 0 $BIN run scenes/rod-sp10.ini --set rod.segments=20 --set numerics.steady_tol=0 -o "$TMPD/y.h5"
+$BIN run scenes/rod-sp1000.ini --set numerics.steady_tol=0 --set numerics.t_end=1e6 --set output.interval=5 -o "$TMPD/y.h5" >/dev/null 2>&1 &
+pid=$!
+i=0 # until the new file has replaced the old one (its first checkpoint)
+while [ $i -lt 100 ] && ! HDF5_USE_FILE_LOCKING=FALSE /usr/bin/python3 -c "import sys, h5py; sys.exit(int(h5py.File(sys.argv[1], 'r').attrs['complete'] != 0))" "$TMPD/y.h5" 2>/dev/null; do sleep 0.1; i=$((i + 1)); done
+kill -KILL $pid
+wait $pid 2>/dev/null
+check_xmf "killed run" "$TMPD/y.h5" "$TMPD/y.xmf"
+
 expect "bad --set" 2 $BIN run scenes/default.ini --set rod.length=-1 -o "$TMPD/bad.h5"
 grep_err "bad --set names it" '^--set:1: rod.length: '
 expect "malformed --set" 2 $BIN run scenes/default.ini --set rodlength -o "$TMPD/bad.h5"

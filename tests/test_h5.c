@@ -12,6 +12,9 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <errno.h>
+#include <hdf5.h>
+#include <sys/mount.h>
 #include <sys/stat.h>
 #include <unistd.h>
 #ifdef __GLIBC__
@@ -475,6 +478,67 @@ TEST(replace_in_place)
   unlink(final);
 }
 
+/* A full disk (a tmpfs of 320 KiB; needs root: skipped otherwise): appends
+ * fail with "No space left on device", the file can still be cut back to
+ * the rows stored before and closed, and no HDF5 identifier is left open
+ * (issue 9, defect 3: a failed close left one, and HDF5's exit handler
+ * crashed on it). */
+TEST(full_disk_closes_cleanly)
+{
+  char mnt[128], final[256];
+  snprintf(mnt, sizeof mnt, "%s/mnt", dir);
+  if (mkdir(mnt, 0700) != 0 || mount("tmpfs", mnt, "tmpfs", 0, "size=320k") != 0) {
+    printf("skip: cannot mount tmpfs: %s\n", strerror(errno));
+    rmdir(mnt);
+    return;
+  }
+  snprintf(final, sizeof final, "%s/full.h5", mnt);
+  enum { ROW = 512 };
+  static double row[ROW];
+  size_t dims = ROW, stored = 0;
+  whirl_h5 *h = NULL;
+  int st = WHIRL_OK;
+  CHECK(whirl_h5_create(&h, final) == WHIRL_OK, "create: %s", whirl_error_message());
+  CHECK(whirl_h5_reserve(h, 64 * 1024) == WHIRL_OK, "reserve: %s", whirl_error_message());
+  for (int k = 0; k < 1000 && st == WHIRL_OK; k++) {
+    for (int i = 0; i < ROW; i++) {
+      row[i] = k + 1; /* no row is zero */
+    }
+    st = whirl_h5_append(h, "/series/r", 2, &dims, row, 1, "L", "rows");
+    if (st == WHIRL_OK) {
+      st = whirl_h5_flush(h);
+    }
+    if (st == WHIRL_OK) {
+      stored = (size_t)k + 1;
+      if (k == 0) {
+        CHECK(whirl_h5_publish(h) == WHIRL_OK, "publish: %s", whirl_error_message());
+      }
+    }
+  }
+  CHECK(st == WHIRL_EIO && strstr(whirl_error_message(), "No space left on device") &&
+            strstr(whirl_error_message(), final),
+        "the disk filled: '%s'", whirl_error_message());
+  CHECK(whirl_h5_failed(h), "marked failed");
+  CHECK(stored > 3, "%zu rows stored first", stored);
+  CHECK(whirl_h5_truncate(h, "/series/r", stored) == WHIRL_OK, "cut back: %s",
+        whirl_error_message());
+  CHECK(whirl_h5_commit(h) == WHIRL_OK, "close: %s", whirl_error_message());
+  CHECK(H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_ALL) == 0, "%ld HDF5 objects left open",
+        (long)H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_ALL));
+  static double back[1000 * ROW];
+  size_t n = 0;
+  CHECK(whirl_h5_read(final, "/series/r", back, 1000 * ROW, &n) == WHIRL_OK && n == stored * ROW,
+        "%zu values, %zu rows stored: %s", n, stored, whirl_error_message());
+  for (size_t k = 0; k < n / ROW; k++) {
+    CHECK(back[k * ROW] == (double)k + 1 && back[k * ROW + ROW - 1] == (double)k + 1,
+          "row %zu", k);
+  }
+  CHECK(H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_ALL) == 0, "reading left objects open");
+  unlink(final);
+  umount(mnt);
+  rmdir(mnt);
+}
+
 /* One use of every function, on success and on failure paths. */
 static void leak_batch(const char *final, double *r)
 {
@@ -575,6 +639,7 @@ int main(void)
   RUN(bad_arguments);
   RUN(units_and_description_required);
   RUN(replace_in_place);
+  RUN(full_disk_closes_cleanly);
   RUN(no_identifier_leaks);
   RUN(directory_left_empty);
   return CHECK_DONE();

@@ -13,7 +13,12 @@
 #include <unistd.h>
 
 #include "check.h"
+#include <sys/stat.h>
+
+#include "whirl/dynamics.h"
+#include "whirl/error.h"
 #include "whirl/h5.h"
+#include "whirl/rod.h"
 #include "whirl/linear.h"
 #include "whirl/run.h"
 #include "whirl/scene.h"
@@ -138,6 +143,169 @@ TEST(no_file_on_failure)
   CHECK(access(path, F_OK) != 0, "no file");
 }
 
+/* A scene file with overrides, as `whirl run FILE --set ...` builds it. */
+static int load(whirl_scene *sc, const char *file, const char *const *kv, int n)
+{
+  whirl_scene_init(sc);
+  int st = whirl_scene_load(sc, file);
+  for (int i = 0; i < n && st == WHIRL_OK; i++) {
+    st = whirl_scene_set(sc, kv[i], "--set", i + 1);
+  }
+  return st ? st : whirl_scene_finish(sc);
+}
+
+/* A progress callback that stops a run after 100 frames: the old output
+ * loop never ended on t_end = 0.9, interval = 0.3 (issue 9, defect 1). */
+static int at_most_100(void *ctx, double fraction, double t, double eta)
+{
+  int *calls = ctx;
+  (void)fraction;
+  (void)t;
+  (void)eta;
+  return ++*calls > 100;
+}
+
+/* The output times by index: k interval, the last at exactly t_end. */
+TEST(frame_schedule)
+{
+  const struct {
+    double t_end, interval;
+    long last;
+  } c[] = {{0.9, 0.3, 3}, {1, 0.1, 10}, {0.7, 0.1, 7}, {1, 0.3, 4}, {1e-3, 1, 1},
+           {3, 1, 3},     {2.5, 1, 3},  {0.3, 0.1, 3}};
+  for (size_t i = 0; i < sizeof c / sizeof *c; i++) {
+    whirl_dyn_config cf = {0};
+    cf.t_end = c[i].t_end;
+    cf.interval = c[i].interval;
+    CHECK(whirl_dyn_last_frame(&cf) == c[i].last, "%g / %g: last frame %ld, want %ld", c[i].t_end,
+          c[i].interval, whirl_dyn_last_frame(&cf), c[i].last);
+    CHECK(whirl_dyn_frame_time(&cf, c[i].last) == c[i].t_end, "last at t_end exactly");
+    for (long k = 1; k <= c[i].last; k++) {
+      CHECK(whirl_dyn_frame_time(&cf, k) > whirl_dyn_frame_time(&cf, k - 1), "increasing");
+    }
+  }
+}
+
+/* Every drive (speed, axial torque by IDA and by backward Euler, transverse
+ * torques): t_end = 0.9 s, interval 0.3 s gives the 4 frames 0, 0.3, 0.6,
+ * 0.9 s, and the file is no larger than whirl_run_estimate said. */
+TEST(every_drive_ends_at_t_end)
+{
+  const char *const files[4] = {"scenes/rod-sp10.ini", "scenes/rampB-0mm.ini",
+                                "scenes/rampB-0mm.ini", "scenes/actA-sp10.ini"};
+  const char *const extra[4] = {"rod.twist=false", "rod.twist=false", "numerics.step=0.05",
+                                "rod.twist=false"};
+  for (int d = 0; d < 4; d++) {
+    const char *const kv[5] = {"numerics.t_end=0.9", "output.interval=0.3",
+                               "numerics.steady_tol=0", "rod.segments=20", extra[d]};
+    whirl_scene sc;
+    char path[128];
+    snprintf(path, sizeof path, "%s/drive%d.h5", dir, d);
+    CHECK(load(&sc, files[d], kv, 5) == 0, "scene %s: %s", files[d], whirl_error_message());
+    whirl_run_result res;
+    int calls = 0;
+    CHECK(whirl_run(&sc, path, "test", at_most_100, &calls, &res) == 0, "%s: %s", files[d],
+          whirl_error_message());
+    double t[8] = {0};
+    size_t n = 0;
+    CHECK(whirl_h5_read(path, "/series/time", t, 8, &n) == 0 && n == 4, "%s (%s): %zu frames",
+          files[d], extra[d], n);
+    for (size_t k = 0; k < n; k++) {
+      /* frame k at k interval (over tau and back: rounding only) */
+      CHECK_CLOSE(t[k], 0.3 * (double)k, 4e-16, 0);
+    }
+    double mem, disk;
+    struct stat st;
+    whirl_run_estimate(&sc, &mem, &disk);
+    CHECK(stat(path, &st) == 0 && (double)st.st_size <= disk, "%s: file %ld bytes, estimate %.0f",
+          files[d], (long)st.st_size, disk);
+    char xmf[128];
+    snprintf(xmf, sizeof xmf, "%s/drive%d.xmf", dir, d);
+    unlink(path);
+    unlink(xmf);
+  }
+}
+
+/* The disk estimate bounds the file for many frames and for large rows
+ * (the chunks of the extendable datasets are whole in the file). */
+TEST(estimate_bounds_the_file)
+{
+  const char *const kv[2][5] = {
+      {"numerics.t_end=400", "output.interval=0.5", "numerics.steady_tol=0", "rod.segments=10",
+       "rod.twist=true"},
+      {"numerics.t_end=40", "output.interval=2", "numerics.steady_tol=0", "rod.segments=700",
+       "rod.twist=false"}};
+  for (int i = 0; i < 2; i++) {
+    whirl_scene sc;
+    char path[128], xmf[128];
+    snprintf(path, sizeof path, "%s/est%d.h5", dir, i);
+    snprintf(xmf, sizeof xmf, "%s/est%d.xmf", dir, i);
+    CHECK(load(&sc, "scenes/rod-sp10.ini", kv[i], 5) == 0, "scene: %s", whirl_error_message());
+    whirl_run_result res;
+    CHECK(whirl_run(&sc, path, "test", NULL, NULL, &res) == 0, "run: %s", whirl_error_message());
+    double mem, disk;
+    struct stat st;
+    whirl_run_estimate(&sc, &mem, &disk);
+    CHECK(stat(path, &st) == 0 && (double)st.st_size <= disk, "file %ld bytes, estimate %.0f",
+          (long)st.st_size, disk);
+    printf("  measured: %d frames of %d segments: file %ld bytes, estimate %.0f\n", res.frames,
+           sc.segments, (long)st.st_size, disk);
+    unlink(path);
+    unlink(xmf);
+  }
+}
+
+/* The checkpoint holds the state AND its rates (a resumed run restarts the
+ * integrator from them, with no consistent-initialisation Newton that can
+ * fail; issue 9, defect 7): (y, yp) satisfy the rod's DAE, yp much better
+ * than no rates at all. */
+TEST(checkpoint_has_consistent_rates)
+{
+  const char *const kv[4] = {"numerics.t_end=200", "output.interval=10", "numerics.steady_tol=0",
+                             "rod.segments=30"};
+  whirl_scene sc;
+  char path[128], xmf[128];
+  snprintf(path, sizeof path, "%s/ck.h5", dir);
+  snprintf(xmf, sizeof xmf, "%s/ck.xmf", dir);
+  CHECK(load(&sc, "scenes/rod-sp10.ini", kv, 4) == 0, "scene: %s", whirl_error_message());
+  whirl_run_result res;
+  CHECK(whirl_run(&sc, path, "test", NULL, NULL, &res) == 0, "run: %s", whirl_error_message());
+  const whirl_params *p = &sc.phys;
+  whirl_rod_params rp = {sc.segments, 0, p->drag_ratio, p->psi, p->eccentricity / p->length,
+                         p->twist_stiffness / p->kappa,
+                         p->zeta_r / (p->eta_perp * p->length * p->length)};
+  whirl_rod *rod = whirl_rod_alloc(&rp);
+  const int n = whirl_rod_size(rod);
+  double *y = calloc((size_t)n, sizeof *y), *yp = calloc((size_t)n, sizeof *yp);
+  double *zero = calloc((size_t)n, sizeof *zero), *r = calloc((size_t)n, sizeof *r);
+  size_t got = 0, gotp = 0;
+  double omega = 0;
+  CHECK(whirl_h5_read(path, "/checkpoint/y", y, (size_t)n, &got) == 0 && got == (size_t)n, "y");
+  CHECK(whirl_h5_read(path, "/checkpoint/yp", yp, (size_t)n, &gotp) == 0 && gotp == (size_t)n,
+        "yp: %s", whirl_error_message());
+  CHECK(whirl_h5_read_attr_double(path, "/checkpoint", "omega", &omega) == 0, "omega");
+  double with = 0, without = 0;
+  whirl_rod_residual(rod, omega, y, yp, r);
+  for (int i = 0; i < n; i++) {
+    with = fmax(with, fabs(r[i]));
+  }
+  whirl_rod_residual(rod, omega, y, zero, r);
+  for (int i = 0; i < n; i++) {
+    without = fmax(without, fabs(r[i]));
+  }
+  /* the rates are IDA's at a step's end: the residual to its Newton
+   * tolerance, far below that of the same state with no rates */
+  CHECK(with < 1e-3 * without, "residual %.3g with the stored rates, %.3g without", with, without);
+  printf("  measured: checkpoint residual %.3g with yp, %.3g with yp = 0\n", with, without);
+  whirl_rod_free(rod);
+  free(y);
+  free(yp);
+  free(zero);
+  free(r);
+  unlink(path);
+  unlink(xmf);
+}
+
 int main(void)
 {
   snprintf(dir, sizeof dir, "/tmp/whirl-test-run-XXXXXX");
@@ -148,6 +316,10 @@ int main(void)
   RUN(round_trip_linear_run);
   RUN(reversed_rotation_mirrors);
   RUN(no_file_on_failure);
+  RUN(frame_schedule);
+  RUN(every_drive_ends_at_t_end);
+  RUN(estimate_bounds_the_file);
+  RUN(checkpoint_has_consistent_rates);
   rmdir(dir);
   return CHECK_DONE();
 }

@@ -467,8 +467,13 @@ static int close_rod(const whirl_scene *sc, const char *out_path, frames *fr,
     char why[1024]; /* the first failure is the one to report */
     snprintf(why, sizeof why, "%s", whirl_error_message());
     rollback(fr);
-    const int published = fr->have_ck;
-    const int cst = whirl_h5_commit(fr->h);
+    const int published = fr->have_ck; /* the first checkpoint publishes */
+    int cst = WHIRL_OK;
+    if (published) {
+      cst = whirl_h5_commit(fr->h);
+    } else {
+      whirl_h5_abort(fr->h); /* nothing stored: no file under the final name */
+    }
     fr->h = NULL;
     if (published && cst == WHIRL_OK) {
       (void)write_xmf(out_path, fr); /* best effort: none is better than a stale one */

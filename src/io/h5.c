@@ -50,6 +50,15 @@ static void release_reserve(whirl_h5 *h);
 /* HDF5 would print its error stack to stderr on every failure. */
 static int quiet(void)
 {
+  /* no library cleanup at exit: a file whose close failed (a write error
+   * HDF5 could not flush, e.g. a file-size limit) stays a half-closed
+   * identifier that HDF5's exit handler would crash on (exit 139).  Only
+   * effective before the library's first use, harmless after. */
+  static int once = 0;
+  if (!once) {
+    once = 1;
+    (void)H5dont_atexit();
+  }
   if (H5Eset_auto2(H5E_DEFAULT, NULL, NULL) < 0) {
     WHIRL_FAIL(WHIRL_EIO, "HDF5: cannot switch off automatic error printing");
   }
@@ -78,9 +87,12 @@ static void reason(char *buf)
   const char *e = strstr(buf, "errno = ");
   int code = 0;
   if (e != NULL && sscanf(e, "errno = %d", &code) == 1 && code > 0) {
-    char what[64];
-    const char *comma = strchr(buf, ',');
-    snprintf(what, sizeof what, "%.*s", comma ? (int)(comma - buf) : 40, buf);
+    char what[64]; /* "file write failed", without the time, file and buffer details */
+    const char *end = strstr(buf, ": time =");
+    if (end == NULL) {
+      end = strchr(buf, ',');
+    }
+    snprintf(what, sizeof what, "%.*s", end ? (int)(end - buf) : 40, buf);
     snprintf(buf, REASON_MAX, "%s: %s", what, strerror(code));
   }
   for (char *c = buf; *c != '\0'; c++) {
