@@ -128,6 +128,21 @@ ra, rb = a["series/clamp_rate"][1:], b["series/clamp_rate"][1:]
 assert np.abs(ra - rb).max() <= 1e-5 * np.abs(ra).max(), np.abs(ra - rb).max()
 assert np.abs(a["series/r"][-1] - b["series/r"][-1]).max() < 1e-5
 PY
+# backward Euler (numerics.step) resumes too, through the same output loop:
+# the steps restart at a stored frame's time, so the result is the same
+EUL="scenes/rampB-0mm.ini --set numerics.step=2 --set numerics.t_end=6000"
+expect "uninterrupted Euler run" 0 $BIN run $EUL -o "$TMPD/eref.h5"
+expect "Euler run stopped by SIGINT" 130 timeout --preserve-status -s INT 0.7 $BIN run $EUL -o "$TMPD/eint.h5"
+expect "resume the Euler run" 0 $BIN run --resume "$TMPD/eint.h5"
+/usr/bin/python3 - "$TMPD/eref.h5" "$TMPD/eint.h5" <<'PY' && ok "resumed Euler run = uninterrupted (same steps: 1e-12)" || bad "Euler resume" "differs"
+import sys, h5py, numpy as np
+a, b = h5py.File(sys.argv[1], "r"), h5py.File(sys.argv[2], "r")
+assert b.attrs["complete"] == 1 and a["series/time"].shape == b["series/time"].shape == (301,)
+# the same steps from the same states: equal to rounding (Newton's own
+# tolerance 1e-10 is met by the same iterations)
+assert np.abs(a["series/r"][:] - b["series/r"][:]).max() <= 1e-12
+assert np.abs(a["series/clamp_rate"][:] - b["series/clamp_rate"][:]).max() <= 1e-12 * np.abs(a["series/clamp_rate"][:]).max()
+PY
 expect "resume of a file that is not a run" 2 $BIN run --resume scenes/default.ini
 
 # requests that would exhaust the machine: refused before anything is allocated
