@@ -128,6 +128,22 @@ ra, rb = a["series/clamp_rate"][1:], b["series/clamp_rate"][1:]
 assert np.abs(ra - rb).max() <= 1e-5 * np.abs(ra).max(), np.abs(ra - rb).max()
 assert np.abs(a["series/r"][-1] - b["series/r"][-1]).max() < 1e-5
 PY
+# killed right after its first checkpoint (frame 0: the given state, rates
+# not yet balanced, /checkpoint rates = 0): the resume balances it first
+$BIN run $TRES -o "$TMPD/tk0.h5" >/dev/null 2>&1 &
+pid=$!
+i=0
+while [ ! -e "$TMPD/tk0.h5" ] && [ $i -lt 500 ]; do sleep 0.01; i=$((i + 1)); done
+kill -KILL $pid 2>/dev/null
+wait $pid 2>/dev/null
+expect "resume a torque run killed at its first checkpoint" 0 $BIN run --resume "$TMPD/tk0.h5"
+/usr/bin/python3 - "$TMPD/tref.h5" "$TMPD/tk0.h5" <<'PY' && ok "and it equals the uninterrupted one (rate 1e-5)" || bad "torque resume from frame 0" "differs"
+import sys, h5py, numpy as np
+a, b = h5py.File(sys.argv[1], "r"), h5py.File(sys.argv[2], "r")
+assert b.attrs["complete"] == 1 and a["series/time"].shape == b["series/time"].shape
+ra, rb = a["series/clamp_rate"][1:], b["series/clamp_rate"][1:]
+assert np.abs(ra - rb).max() <= 1e-5 * np.abs(ra).max(), np.abs(ra - rb).max()
+PY
 # backward Euler (numerics.step) resumes too, through the same output loop:
 # the steps restart at a stored frame's time, so the result is the same
 EUL="scenes/rampB-0mm.ini --set numerics.step=2 --set numerics.t_end=6000"

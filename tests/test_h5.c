@@ -478,6 +478,12 @@ TEST(replace_in_place)
   unlink(final);
 }
 
+/* Under LeakSanitizer (make sanitize): HDF5 1.10 drops a chunk buffer (32 KiB)
+ * when writing a cached chunk fails in H5Dclose (full_disk_closes_cleanly);
+ * that leak inside the library is not whirl's, and is not reported. */
+const char *__lsan_default_suppressions(void);
+const char *__lsan_default_suppressions(void) { return "leak:libhdf5_serial.so\n"; }
+
 /* A full disk (a tmpfs of 320 KiB; needs root: skipped otherwise): appends
  * fail with "No space left on device", the file can still be cut back to
  * the rows stored before and closed, and no HDF5 identifier is left open

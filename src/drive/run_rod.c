@@ -32,9 +32,9 @@ typedef struct {
    * and its time, rate, angle; and the same at the last checkpoint stored */
   int m;
   double *last_y, *last_yp, last_t, last_omega, last_phi;
-  int have_last;
+  int have_last, last_rates; /* last_rates: last_yp are the state's rates (else zeros) */
   double *ck_y, *ck_yp, ck_t, ck_omega, ck_phi;
-  int have_ck;
+  int have_ck, ck_rates;
   long max_frames;  /* whirl_dyn_frame_count: no run stores more */
   whirl_progress_fn progress;
   void *pctx;
@@ -133,6 +133,7 @@ static int collect(void *ctx, const whirl_dyn_frame *f)
   fr->last_omega = f->omega;
   fr->last_phi = f->phi;
   fr->have_last = 1;
+  fr->last_rates = f->yp != NULL;
   whirl_rod_positions(fr->rod, f->y, fr->x);
   for (int i = 0; i < fr->nodes; i++) { /* to the lab frame */
     const double *p = fr->x + 3 * i;
@@ -293,7 +294,7 @@ static int store_series(frames *fr)
 
 /* /checkpoint: the state (y, yp), time, rate, angle and the stored frames'
  * count; written in place (no new file space) and flushed. */
-static int write_checkpoint(frames *fr, const double *y, const double *yp, double t,
+static int write_checkpoint(frames *fr, const double *y, const double *yp, int rates, double t,
                             double omega, double phi)
 {
   const size_t m = (size_t)fr->m;
@@ -310,7 +311,8 @@ static int write_checkpoint(frames *fr, const double *y, const double *yp, doubl
       (st = whirl_h5_attr_double(fr->h, "/checkpoint", "t", t)) ||
       (st = whirl_h5_attr_double(fr->h, "/checkpoint", "omega", omega)) ||
       (st = whirl_h5_attr_double(fr->h, "/checkpoint", "phi", phi)) ||
-      (st = whirl_h5_attr_int(fr->h, "/checkpoint", "frames", fr->flushed))) {
+      (st = whirl_h5_attr_int(fr->h, "/checkpoint", "frames", fr->flushed)) ||
+      (st = whirl_h5_attr_int(fr->h, "/checkpoint", "rates", rates))) {
     return st;
   }
   return whirl_h5_flush(fr->h);
@@ -324,8 +326,8 @@ static int save_state(frames *fr)
   if ((st = store_series(fr)) || !fr->have_last || fr->flushed - fr->base != fr->n) {
     return st;
   }
-  if ((st = write_checkpoint(fr, fr->last_y, fr->last_yp, fr->last_t, fr->last_omega,
-                             fr->last_phi)) != WHIRL_OK) {
+  if ((st = write_checkpoint(fr, fr->last_y, fr->last_yp, fr->last_rates, fr->last_t,
+                             fr->last_omega, fr->last_phi)) != WHIRL_OK) {
     return st;
   }
   memcpy(fr->ck_y, fr->last_y, (size_t)fr->m * sizeof *fr->ck_y);
@@ -333,6 +335,7 @@ static int save_state(frames *fr)
   fr->ck_t = fr->last_t;
   fr->ck_omega = fr->last_omega;
   fr->ck_phi = fr->last_phi;
+  fr->ck_rates = fr->last_rates;
   fr->have_ck = 1;
   return WHIRL_OK;
 }
@@ -360,7 +363,8 @@ static void rollback(frames *fr)
     (void)whirl_h5_truncate(fr->h, t[j].path, (size_t)fr->flushed); /* absent: nothing to cut */
   }
   if (fr->have_ck) {
-    (void)write_checkpoint(fr, fr->ck_y, fr->ck_yp, fr->ck_t, fr->ck_omega, fr->ck_phi);
+    (void)write_checkpoint(fr, fr->ck_y, fr->ck_yp, fr->ck_rates, fr->ck_t, fr->ck_omega,
+                           fr->ck_phi);
   }
 }
 
@@ -648,7 +652,10 @@ static int resume_from(const char *out_path, frames *fr, whirl_dyn_state *s, int
   if (got != (size_t)m && got != (size_t)n) {
     WHIRL_FAIL(WHIRL_EINVAL, "%s: the checkpoint has %zu unknowns, the scene %d", out_path, got, m);
   }
+  double rates = 0; /* 1: yp are the state's rates (0: a first frame, not yet balanced) */
   s->have_yp = got == (size_t)m &&
+               whirl_h5_read_attr_double(out_path, "/checkpoint", "rates", &rates) == WHIRL_OK &&
+               rates == 1 &&
                whirl_h5_read(out_path, "/checkpoint/yp", s->yp, (size_t)m, &gotp) == WHIRL_OK &&
                gotp == (size_t)m;
   if (m > n && !s->have_yp) { /* the crank's angle and rate after the rod's unknowns */
@@ -698,6 +705,7 @@ static int resume_from(const char *out_path, frames *fr, whirl_dyn_state *s, int
   /* the checkpoint is the last frame's state until the run makes new ones */
   memcpy(fr->last_y, s->y, (size_t)m * sizeof *s->y);
   memcpy(fr->last_yp, s->have_yp ? s->yp : fr->zero, (size_t)m * sizeof *s->yp);
+  fr->last_rates = s->have_yp;
   fr->last_t = t;
   fr->last_omega = s->omega;
   fr->last_phi = s->phi;

@@ -392,7 +392,9 @@ static void tida_frame(void *self, double t, whirl_dyn_frame *f)
 {
   torque_ida *w = self;
   const int n = w->d.n;
-  *f = (whirl_dyn_frame){t, w->yy[n], w->yy[n + 1], w->yy, w->yp, 0, applied(w->d.c, t), n + 2};
+  /* before the presteps the state is the given one, its rates unknown */
+  *f = (whirl_dyn_frame){t,       w->yy[n], w->yy[n + 1], w->yy, w->started ? w->yp : NULL,
+                         0,       applied(w->d.c, t), n + 2};
 }
 
 static const whirl_dyn_integrator tida_integrator = {
