@@ -12,6 +12,9 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <errno.h>
+#include <hdf5.h>
+#include <sys/mount.h>
 #include <sys/stat.h>
 #include <unistd.h>
 #ifdef __GLIBC__
@@ -73,7 +76,7 @@ static void write_sample(const char *final, const double *x, const double *r)
   CHECK(whirl_h5_create(&h, final) == WHIRL_OK, "create: %s", whirl_error_message());
   CHECK(whirl_h5_write(h, "/observables/Fz", 0, NULL, &fz, "kappa/L^2", "axial force") ==
             WHIRL_OK, "Fz: %s", whirl_error_message());
-  CHECK(whirl_h5_write(h, "/shape/s", 1, &n1, x, "L", NULL) == WHIRL_OK, "s: %s",
+  CHECK(whirl_h5_write(h, "/shape/s", 1, &n1, x, "L", "arc length") == WHIRL_OK, "s: %s",
         whirl_error_message());
   CHECK(whirl_h5_write(h, "/shape/r", 3, d3, r, "L", "position") == WHIRL_OK, "r: %s",
         whirl_error_message());
@@ -155,7 +158,7 @@ TEST(attributes_on_groups_and_datasets)
         whirl_error_message());
   CHECK(whirl_h5_attr_string(h, "/a/b/c", "note", "deep") == WHIRL_OK, "%s",
         whirl_error_message());
-  CHECK(whirl_h5_write(h, "/shape/t", 1, &n, x, "period", NULL) == WHIRL_OK, "%s",
+  CHECK(whirl_h5_write(h, "/shape/t", 1, &n, x, "period", "times") == WHIRL_OK, "%s",
         whirl_error_message());
   CHECK(whirl_h5_attr_double(h, "/shape/t", "si_value", -2.385e-7) == WHIRL_OK, "%s",
         whirl_error_message());
@@ -179,8 +182,9 @@ TEST(attributes_on_groups_and_datasets)
             strcmp(s, "s") == 0, "si_units = '%s'", s);
   CHECK(whirl_h5_read_attr_string(final, "/shape/t", "units", s, sizeof s) == WHIRL_OK &&
             strcmp(s, "period") == 0, "units = '%s'", s);
-  CHECK(whirl_h5_read_attr_string(final, "/shape/t", "description", s, sizeof s) ==
-            WHIRL_EIO, "a NULL description must write no attribute");
+  /* (was: a NULL description wrote none; every dataset now has one, defect 13) */
+  CHECK(whirl_h5_read_attr_string(final, "/shape/t", "description", s, sizeof s) == WHIRL_OK &&
+            strcmp(s, "times") == 0, "description = '%s'", s);
   check_dataset(final, "/shape/t", x, 3);
   unlink(final);
 }
@@ -262,7 +266,7 @@ TEST(temp_name_until_commit)
   in_dir(final, sizeof final, "commit.h5");
   tmp_name(tmp, sizeof tmp, final);
   CHECK(whirl_h5_create(&h, final) == WHIRL_OK, "create: %s", whirl_error_message());
-  CHECK(whirl_h5_write(h, "/x", 0, NULL, &v, NULL, NULL) == WHIRL_OK, "%s",
+  CHECK(whirl_h5_write(h, "/x", 0, NULL, &v, "1", "a test value") == WHIRL_OK, "%s",
         whirl_error_message());
   CHECK(exists(tmp), "%s missing before commit", tmp);
   CHECK(!exists(final), "%s exists before commit", final);
@@ -280,7 +284,7 @@ TEST(abort_leaves_nothing)
   in_dir(final, sizeof final, "abort.h5");
   tmp_name(tmp, sizeof tmp, final);
   CHECK(whirl_h5_create(&h, final) == WHIRL_OK, "create: %s", whirl_error_message());
-  CHECK(whirl_h5_write(h, "/x", 0, NULL, &v, NULL, NULL) == WHIRL_OK, "%s",
+  CHECK(whirl_h5_write(h, "/x", 0, NULL, &v, "1", "a test value") == WHIRL_OK, "%s",
         whirl_error_message());
   whirl_h5_abort(h);
   CHECK(!exists(tmp), "%s left after abort", tmp);
@@ -330,7 +334,7 @@ TEST(commit_onto_directory_fails)
   tmp_name(tmp, sizeof tmp, final);
   mkdir(final, 0700);
   CHECK(whirl_h5_create(&h, final) == WHIRL_OK, "create: %s", whirl_error_message());
-  CHECK(whirl_h5_write(h, "/x", 0, NULL, &v, NULL, NULL) == WHIRL_OK, "%s",
+  CHECK(whirl_h5_write(h, "/x", 0, NULL, &v, "1", "a test value") == WHIRL_OK, "%s",
         whirl_error_message());
   CHECK(whirl_h5_commit(h) == WHIRL_EIO, "status");
   CHECK(strstr(whirl_error_message(), "cannot rename") != NULL, "message '%s'",
@@ -380,7 +384,7 @@ TEST(read_cap_too_small)
   fill(x, 7);
   in_dir(final, sizeof final, "cap.h5");
   CHECK(whirl_h5_create(&h, final) == WHIRL_OK, "create: %s", whirl_error_message());
-  CHECK(whirl_h5_write(h, "/x", 1, &d, x, NULL, NULL) == WHIRL_OK, "%s",
+  CHECK(whirl_h5_write(h, "/x", 1, &d, x, "1", "a test value") == WHIRL_OK, "%s",
         whirl_error_message());
   CHECK(whirl_h5_commit(h) == WHIRL_OK, "commit: %s", whirl_error_message());
   CHECK(whirl_h5_read(final, "/x", y, 6, &n) == WHIRL_EINVAL, "cap 6 < 7 accepted");
@@ -399,22 +403,147 @@ TEST(bad_arguments)
   CHECK(whirl_h5_create(NULL, final) == WHIRL_EINVAL, "NULL out");
   CHECK(whirl_h5_create(&h, "") == WHIRL_EINVAL, "empty path");
   CHECK(whirl_h5_commit(NULL) == WHIRL_EINVAL, "commit NULL");
-  CHECK(whirl_h5_write(NULL, "/x", 0, NULL, x, NULL, NULL) == WHIRL_EINVAL, "NULL handle");
+  CHECK(whirl_h5_write(NULL, "/x", 0, NULL, x, "1", "a test value") == WHIRL_EINVAL, "NULL handle");
   CHECK(whirl_h5_create(&h, final) == WHIRL_OK, "create: %s", whirl_error_message());
-  CHECK(whirl_h5_write(h, "/x", 5, d, x, NULL, NULL) == WHIRL_EINVAL, "rank 5");
-  CHECK(whirl_h5_write(h, "/x", -1, d, x, NULL, NULL) == WHIRL_EINVAL, "rank -1");
-  CHECK(whirl_h5_write(h, "/x", 1, NULL, x, NULL, NULL) == WHIRL_EINVAL, "NULL dims");
-  CHECK(whirl_h5_write(h, "/x", 1, d + 4, NULL, NULL, NULL) == WHIRL_EINVAL, "NULL data");
-  CHECK(whirl_h5_write(h, "", 1, d + 4, x, NULL, NULL) == WHIRL_EINVAL, "empty path");
+  CHECK(whirl_h5_write(h, "/x", 5, d, x, "1", "a test value") == WHIRL_EINVAL, "rank 5");
+  CHECK(whirl_h5_write(h, "/x", -1, d, x, "1", "a test value") == WHIRL_EINVAL, "rank -1");
+  CHECK(whirl_h5_write(h, "/x", 1, NULL, x, "1", "a test value") == WHIRL_EINVAL, "NULL dims");
+  CHECK(whirl_h5_write(h, "/x", 1, d + 4, NULL, "1", "a test value") == WHIRL_EINVAL, "NULL data");
+  CHECK(whirl_h5_write(h, "", 1, d + 4, x, "1", "a test value") == WHIRL_EINVAL, "empty path");
   CHECK(whirl_h5_attr_double(h, "/", "", 1.0) == WHIRL_EINVAL, "empty name");
   CHECK(whirl_h5_attr_string(h, "/", "s", NULL) == WHIRL_EINVAL, "NULL string");
-  CHECK(whirl_h5_write(h, "/x", 4, d, x, NULL, NULL) == WHIRL_OK, "rank 4: %s",
+  CHECK(whirl_h5_write(h, "/x", 4, d, x, "1", "a test value") == WHIRL_OK, "rank 4: %s",
         whirl_error_message());
   whirl_error_clear(); /* the failures above were expected: the next message is the write's */
-  CHECK(whirl_h5_write(h, "/x", 4, d, x, NULL, NULL) == WHIRL_EIO, "dataset written twice");
+  CHECK(whirl_h5_write(h, "/x", 4, d, x, "1", "a test value") == WHIRL_EIO, "dataset written twice");
   CHECK(strstr(whirl_error_message(), "/x") != NULL, "message '%s'", whirl_error_message());
   CHECK(whirl_h5_attr_double(h, "/x/y", "a", 1.0) == WHIRL_EIO, "group below a dataset");
   whirl_h5_abort(h);
+}
+
+/* Every dataset carries units and a description (docs/output.md): the
+ * writer refuses one without (issue 9, defect 13: /series/Fz had none). */
+TEST(units_and_description_required)
+{
+  char final[256];
+  double x[2] = {1.5, 2.5};
+  size_t d = 2, row = 2;
+  whirl_h5 *h = NULL;
+  in_dir(final, sizeof final, "units.h5");
+  CHECK(whirl_h5_create(&h, final) == WHIRL_OK, "create: %s", whirl_error_message());
+  CHECK(whirl_h5_write(h, "/a", 1, &d, x, NULL, "a value") == WHIRL_EINVAL, "no units");
+  CHECK(whirl_h5_write(h, "/b", 1, &d, x, "L", NULL) == WHIRL_EINVAL, "no description");
+  CHECK(whirl_h5_write(h, "/c", 1, &d, x, "", "a value") == WHIRL_EINVAL, "empty units");
+  CHECK(whirl_h5_replace(h, "/d", 1, &d, x, "L", "") == WHIRL_EINVAL, "replace, no description");
+  CHECK(whirl_h5_append(h, "/e", 2, &row, x, 1, NULL, "rows") == WHIRL_EINVAL, "append, no units");
+  CHECK(whirl_h5_append(h, "/f", 2, &row, x, 1, "L", NULL) == WHIRL_EINVAL, "append, no desc.");
+  CHECK(whirl_h5_write(h, "/g", 1, &d, x, "L", "a value") == WHIRL_OK, "both: %s",
+        whirl_error_message());
+  CHECK(whirl_h5_commit(h) == WHIRL_OK, "commit: %s", whirl_error_message());
+  char buf[32];
+  CHECK(whirl_h5_read_attr_string(final, "/a", "units", buf, sizeof buf) != WHIRL_OK,
+        "nothing written for /a");
+  CHECK(whirl_h5_read_attr_string(final, "/g", "description", buf, sizeof buf) == WHIRL_OK &&
+            strcmp(buf, "a value") == 0,
+        "/g described");
+  unlink(final);
+}
+
+/* A replaced dataset of the same size is overwritten in place: a checkpoint
+ * rewritten many times does not grow the file. */
+TEST(replace_in_place)
+{
+  char final[256];
+  enum { N = 4000 };
+  static double x[N];
+  size_t d = N, n = 0;
+  struct stat s1, s2;
+  whirl_h5 *h = NULL;
+  in_dir(final, sizeof final, "replace.h5");
+  CHECK(whirl_h5_create(&h, final) == WHIRL_OK, "create: %s", whirl_error_message());
+  for (int k = 0; k < 3; k++) {
+    x[0] = k;
+    CHECK(whirl_h5_replace(h, "/ck/y", 1, &d, x, "L", "state") == WHIRL_OK, "replace %d", k);
+  }
+  CHECK(whirl_h5_flush(h) == WHIRL_OK, "flush");
+  CHECK(whirl_h5_publish(h) == WHIRL_OK && stat(final, &s1) == 0, "publish");
+  for (int k = 3; k < 40; k++) {
+    x[0] = k;
+    CHECK(whirl_h5_replace(h, "/ck/y", 1, &d, x, "L", "state") == WHIRL_OK, "replace %d", k);
+    CHECK(whirl_h5_flush(h) == WHIRL_OK, "flush %d", k);
+  }
+  CHECK(whirl_h5_commit(h) == WHIRL_OK && stat(final, &s2) == 0, "commit");
+  /* 37 more copies of 32 KB would be 1.2 MB; a few KiB of metadata at most */
+  CHECK(s2.st_size - s1.st_size < 8192, "grew by %ld bytes", (long)(s2.st_size - s1.st_size));
+  CHECK(whirl_h5_read(final, "/ck/y", x, N, &n) == WHIRL_OK && n == N && x[0] == 39, "last");
+  unlink(final);
+}
+
+/* Under LeakSanitizer (make sanitize): HDF5 1.10 drops a chunk buffer (32 KiB)
+ * when writing a cached chunk fails in H5Dclose (full_disk_closes_cleanly);
+ * that leak inside the library is not whirl's, and is not reported. */
+const char *__lsan_default_suppressions(void);
+const char *__lsan_default_suppressions(void) { return "leak:libhdf5_serial.so\n"; }
+
+/* A full disk (a tmpfs of 320 KiB; needs root: skipped otherwise): appends
+ * fail with "No space left on device", the file can still be cut back to
+ * the rows stored before and closed, and no HDF5 identifier is left open
+ * (issue 9, defect 3: a failed close left one, and HDF5's exit handler
+ * crashed on it). */
+TEST(full_disk_closes_cleanly)
+{
+  char mnt[128], final[256];
+  snprintf(mnt, sizeof mnt, "%s/mnt", dir);
+  if (mkdir(mnt, 0700) != 0 || mount("tmpfs", mnt, "tmpfs", 0, "size=320k") != 0) {
+    printf("skip: cannot mount tmpfs: %s\n", strerror(errno));
+    rmdir(mnt);
+    return;
+  }
+  snprintf(final, sizeof final, "%s/full.h5", mnt);
+  enum { ROW = 512 };
+  static double row[ROW];
+  size_t dims = ROW, stored = 0;
+  whirl_h5 *h = NULL;
+  int st = WHIRL_OK;
+  CHECK(whirl_h5_create(&h, final) == WHIRL_OK, "create: %s", whirl_error_message());
+  CHECK(whirl_h5_reserve(h, 64 * 1024) == WHIRL_OK, "reserve: %s", whirl_error_message());
+  for (int k = 0; k < 1000 && st == WHIRL_OK; k++) {
+    for (int i = 0; i < ROW; i++) {
+      row[i] = k + 1; /* no row is zero */
+    }
+    st = whirl_h5_append(h, "/series/r", 2, &dims, row, 1, "L", "rows");
+    if (st == WHIRL_OK) {
+      st = whirl_h5_flush(h);
+    }
+    if (st == WHIRL_OK) {
+      stored = (size_t)k + 1;
+      if (k == 0) {
+        CHECK(whirl_h5_publish(h) == WHIRL_OK, "publish: %s", whirl_error_message());
+      }
+    }
+  }
+  CHECK(st == WHIRL_EIO && strstr(whirl_error_message(), "No space left on device") &&
+            strstr(whirl_error_message(), final),
+        "the disk filled: '%s'", whirl_error_message());
+  CHECK(whirl_h5_failed(h), "marked failed");
+  CHECK(stored > 3, "%zu rows stored first", stored);
+  CHECK(whirl_h5_truncate(h, "/series/r", stored) == WHIRL_OK, "cut back: %s",
+        whirl_error_message());
+  CHECK(whirl_h5_commit(h) == WHIRL_OK, "close: %s", whirl_error_message());
+  CHECK(H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_ALL) == 0, "%ld HDF5 objects left open",
+        (long)H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_ALL));
+  static double back[1000 * ROW];
+  size_t n = 0;
+  CHECK(whirl_h5_read(final, "/series/r", back, 1000 * ROW, &n) == WHIRL_OK && n == stored * ROW,
+        "%zu values, %zu rows stored: %s", n, stored, whirl_error_message());
+  for (size_t k = 0; k < n / ROW; k++) {
+    CHECK(back[k * ROW] == (double)k + 1 && back[k * ROW + ROW - 1] == (double)k + 1,
+          "row %zu", k);
+  }
+  CHECK(H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_ALL) == 0, "reading left objects open");
+  unlink(final);
+  umount(mnt);
+  rmdir(mnt);
 }
 
 /* One use of every function, on success and on failure paths. */
@@ -515,6 +644,9 @@ int main(void)
   RUN(reading_missing_things_fails);
   RUN(read_cap_too_small);
   RUN(bad_arguments);
+  RUN(units_and_description_required);
+  RUN(replace_in_place);
+  RUN(full_disk_closes_cleanly);
   RUN(no_identifier_leaks);
   RUN(directory_left_empty);
   return CHECK_DONE();

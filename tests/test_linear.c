@@ -1,7 +1,7 @@
 /* test_linear.c: the linear model against independent references.
  *
  * References used (none of them is the code under test):
- *  - adaptive quadrature (GSL QAG) of the drag integrals of MODEL.md over the
+ *  - adaptive quadrature (GSL QAG) of the drag integrals of docs/conventions.md over the
  *    computed shape, against the closed boundary formulas;
  *  - a shooting integration (GSL odeiv2, rk8pd) of W'''' = -i Sp W from the
  *    computed W''(0), W'''(0), which must land on the free-end conditions;
@@ -23,7 +23,7 @@
 static const double PSI = 0.2617993877991494; /* 15 degrees */
 static double ratio;                          /* eta_par/eta_perp at L/a = 100 */
 
-/* ---- quadrature of the MODEL.md integrals ---------------------------- */
+/* ---- quadrature of the docs/conventions.md integrals ---------------------------- */
 
 typedef struct {
   const whirl_linear *lin;

@@ -6,7 +6,7 @@
  * naming the argument, whirl_error_message()).
  *
  * Rows are row-major, one state per row, columns as the commands print
- * them: WHIRL_API_COLS = Sp Fz Tz Txy delta dtheta (MODEL.md
+ * them: WHIRL_API_COLS = Sp Fz Tz Txy delta dtheta (docs/conventions.md
  * normalisation), then the extra columns named per function. */
 #ifndef WHIRL_API_H
 #define WHIRL_API_H

@@ -1,10 +1,10 @@
-/* whirl/linear.h: the seed paper's linear model (MODEL.md, "Linear model").
+/* whirl/linear.h: the seed paper's linear model (docs/conventions.md, "Linear model").
  *
  * The Machin equation eta_perp u_t = -kappa u_zzzz for u = x + i y, with the
  * clamp turning at rate omega, has the steady solution u = L W(s) e^{i omega t},
  * s = z/L, where W solves
  *     W'''' = -i Sp W,   W(0) = E,  W'(0) = psi,  W''(1) = W'''(1) = 0,
- * E = delta_o/L, psi the tilt in radians.  (W = psi U in MODEL.md's U.)
+ * E = delta_o/L, psi the tilt in radians.  (W = psi U in docs/conventions.md's U.)
  *
  * Two representations keep every Sp well conditioned (docs/model.md):
  *  - Sp <= 1: W is a power series in mu = -i Sp whose coefficients are real

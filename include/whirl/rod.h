@@ -1,5 +1,5 @@
 /* whirl/rod.h: the geometrically exact discrete Kirchhoff rod with local
- * anisotropic drag (MODEL.md, "Nonlinear model"; docs/model.md section 2).
+ * anisotropic drag (docs/conventions.md, "Nonlinear model"; docs/model.md section 2).
  *
  * Units inside: lengths by L, times by tau = eta_perp L^4/kappa, forces by
  * kappa/L^2 (so kappa = eta_perp = 1).  The rod has N segments of length
@@ -90,7 +90,7 @@ double whirl_rod_axial_torque(whirl_rod *rod, double omega, const double *y, con
  * twist.  Independent of the reference frames (a physical quantity). */
 void whirl_rod_twist(whirl_rod *rod, const double *y, double *tw);
 
-/* Observables of MODEL.md at (y, ydot) (Sp = Omega for a steady state). */
+/* Observables of docs/conventions.md at (y, ydot) (Sp = Omega for a steady state). */
 void whirl_rod_observables(whirl_rod *rod, double omega, const double *y, const double *yp,
                            whirl_observables *obs);
 

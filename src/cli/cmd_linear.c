@@ -198,7 +198,7 @@ int whirl_cmd_linear(int argc, char **argv)
                 OPT_FLAG, &a.force, 0};
   cli_spec spec = {"linear", "whirl linear [options]",
                    "The seed paper's linear model (Machin equation, resistive-force drag), "
-                   "steady rotation.\nPrints Sp, Fz, Tz, Txy, delta, dtheta (MODEL.md "
+                   "steady rotation.\nPrints Sp, Fz, Tz, Txy, delta, dtheta (docs/conventions.md "
                    "normalisation) as TSV.",
                    opts, CLI_PROBLEM_NOPTS + 7, 0, 0, {0}};
   int st = cli_parse(&spec, argc, argv);

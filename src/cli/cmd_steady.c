@@ -105,7 +105,7 @@ int whirl_cmd_steady(int argc, char **argv)
   cli_spec spec = {"steady", "whirl steady [options]",
                    "Steady rotating states of the geometrically exact rod (Newton's method in the\n"
                    "frame turning with the clamp).  Prints Sp, Fz, Tz, Txy, delta, dtheta as TSV,\n"
-                   "normalised as in MODEL.md, walking Sp upward.",
+                   "normalised as in docs/conventions.md, walking Sp upward.",
                    opts, CLI_PROBLEM_NOPTS + 4, 0, 0, {0}};
   int st = cli_parse(&spec, argc, argv);
   if (st != 0) {

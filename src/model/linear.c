@@ -223,7 +223,7 @@ static void eval_series(const whirl_linear *lin, double s, double complex w[4])
 /* Exponential representation (Sp > WHIRL_LINEAR_SERIES_SP).               */
 /* ---------------------------------------------------------------------- */
 
-/* Modes j = 0..3 are n = 1..4 of MODEL.md, rho_n = exp(i (n pi/2 - pi/8)).
+/* Modes j = 0..3 are n = 1..4 of docs/conventions.md, rho_n = exp(i (n pi/2 - pi/8)).
  * j = 0, 3 decay from s = 0 ("near"), j = 1, 2 from s = 1 ("far"); each is
  * written e_j(s) = exp(-q_j (s - s_j)) with s_j its own end. */
 static const int near[2] = {0, 3}, far[2] = {1, 2};
@@ -502,7 +502,7 @@ int whirl_linear_point(double sp, double psi, double ecc, double drag_ratio,
  * apart as seen from the axis (a step that is not is bisected); the phase is
  * then arg W(1) plus 2 pi for each crossing of the negative real axis.  At
  * s = 0 the curve starts at E > 0, or for E = 0 in the direction psi > 0:
- * theta(0) = 0 in both cases (MODEL.md). */
+ * theta(0) = 0 in both cases (docs/conventions.md). */
 
 static double complex w_at(const whirl_linear *lin, double s)
 {
