@@ -1,0 +1,1 @@
+"""scripts/figures.py's figure families, one module each (common: shared helpers)."""
