@@ -1,0 +1,83 @@
+"""Section 2: the seed's figures 3(a), 3(b), 5 and 6 redrawn with the rod at
+psi = 15, 30, 45, 60 deg up to Sp = 1e5 over the linear model, stable solid,
+unstable dashed (whirl continue prints the stability under torque control)."""
+
+import numpy as np
+
+from .common import QUICK, SLENDER, ECC_2MM, Section, g, plt, logaxes, stability_segments
+
+PSI = (15, 45) if QUICK else (15, 30, 45, 60)
+ECCS = (0.0, 0.04, 0.2, 0.8)         # delta_o = 0, 2, 10, 40 mm over L = 50 mm
+SPR = "0.1:1e4" if QUICK else "0.1:1e5"
+N = "50" if QUICK else "100"
+MODELS = {"linear": ("0.2", 0.9), "bend": ("C0", 2.0), "twist": ("C3", 1.5)}
+
+
+def args(psi, ecc, model):
+    a = ["continue", "--psi", "%g" % psi, "--slenderness", SLENDER, "--eccentricity", "%g" % ecc, "--sp", SPR]
+    if model == "linear":
+        return a + ["--linear"]
+    return a + ["--segments", N] + (["--no-twist"] if model == "bend" else [])
+
+
+def run(w, figdir):
+    sec = Section("2. The seed's curves with the rod", figdir)
+    keys = [(p, e, m) for p in PSI for e in ECCS for m in MODELS if m != "twist" or e in (0.0, ECC_2MM)]
+    res = dict(zip(keys, w.map([args(*k) for k in keys])))
+    data, fails = {}, []
+    for k, r in res.items():
+        d = r.rows()
+        if r.rc != 0:
+            fails.append([str(k[0]), str(k[1]), k[2], "exit %s: %s" % (r.rc, r.message()[:120]),
+                          g(d["Sp"][-1], 4) if d else "none", "`%s`" % r.cmd])
+        if d and len(d["Sp"]) > 1:
+            data[k] = d
+    sec.p("whirl continue (pseudo-arclength, the stability column under a constant axial torque) for the rod "
+          "without twist (blue), with twist (red, delta_o = 0 and 2 mm) and the linear model (`--linear`, grey), "
+          "L/a = %s, N = %s, Sp = %s. Solid: stable, dashed: unstable." % (SLENDER, N, SPR))
+    cols = len(PSI)
+
+    def panel_set(name, title, xk, yk, eccs, logx=True, logy=True, absy=False):
+        fig, axs = plt.subplots(1, cols, figsize=(4.3 * cols, 4.2), squeeze=False)
+        cmds = []
+        for ax, psi in zip(axs[0], PSI):
+            for e in eccs:
+                for m, (col, lw) in MODELS.items():
+                    if (psi, e, m) not in data:
+                        continue
+                    d = data[(psi, e, m)]
+                    y = np.abs(d[yk]) if absy else d[yk]
+                    c = col if len(eccs) == 1 else {0.0: "C0", 0.04: "C1", 0.2: "C2", 0.8: "C4"}[e]
+                    if m == "linear":
+                        c = "0.2" if len(eccs) == 1 else c
+                        lw = 0.8
+                    if m == "twist" and len(eccs) > 1:
+                        continue
+                    stability_segments(ax, d[xk], y, d["stable"], c, lw)
+                    cmds.append(res[(psi, e, m)])
+            logaxes(ax, logx, logy)
+            ax.set_title(r"$\psi = %g^\circ$" % psi)
+            ax.set_xlabel(xk)
+            ax.set_ylabel(yk)
+        fig.suptitle(title, fontsize=10)
+        fig.tight_layout()
+        sec.figure(fig, name, title, cmds)
+
+    panel_set("s2_fig3a.png", "fig. 3(a): Fz against Sp, delta_o = 0 (grey linear, blue rod, red rod with twist)",
+              "Sp", "Fz", (0.0,))
+    panel_set("s2_fig3b_Tz.png", "fig. 3(b): Fz against Tz, delta_o = 0", "Tz", "Fz", (0.0,))
+    panel_set("s2_fig3b_Txy.png", "fig. 3(b): Fz against Txy, delta_o = 0", "Txy", "Fz", (0.0,))
+    panel_set("s2_fig5.png", "fig. 5: Fz against Tz for delta_o = 0, 2, 10, 40 mm (blue, orange, green, purple; "
+              "thick rod without twist, thin linear)", "Tz", "Fz", ECCS)
+    panel_set("s2_fig6_delta_Sp.png", "fig. 6: delta against Sp, delta_o = 2 mm", "Sp", "delta", (ECC_2MM,))
+    panel_set("s2_fig6_dtheta_Sp.png", "fig. 6: |dtheta| against Sp, delta_o = 2 mm", "Sp", "dtheta", (ECC_2MM,),
+              absy=True)
+    panel_set("s2_fig6_delta_Tz.png", "fig. 6: delta against Tz, delta_o = 2 mm", "Tz", "delta", (ECC_2MM,))
+    panel_set("s2_fig6_dtheta_Tz.png", "fig. 6: |dtheta| against Tz, delta_o = 2 mm", "Tz", "dtheta", (ECC_2MM,),
+              absy=True)
+    if fails:
+        sec.p("Continuations that stopped before Sp = %s (the curves end there):" % SPR.split(":")[1])
+        sec.table(["psi", "delta_o/L", "model", "message", "last Sp", "command"], fails)
+    else:
+        sec.p("Every continuation reached the end of its range.")
+    return sec.text()
