@@ -46,7 +46,7 @@ BENCH_BIN := $(BENCH_SRC:tests/%.c=$(BUILD)/tests/%)
 DEB_PKGS := libsundials-dev liblapacke-dev liblapack-dev libgsl-dev libhdf5-dev \
             libinih-dev pkg-config python3-matplotlib python3-h5py python3-numpy
 
-.PHONY: all test bench figures deps sanitize clean validate run memcheck fuzz
+.PHONY: all test bench figures deps sanitize clean validate run memcheck fuzz report
 all: $(LIB) $(BIN)
 
 # V=1 shows the full command lines
@@ -90,6 +90,10 @@ figures: all
 
 validate: all
 	@BIN=$(BIN) sh validation/run.sh
+
+# docs/report.md + docs/figures/report/*.png (cache: build/report-cache/; REPORT_QUICK=1: coarse grids)
+report: all
+	$(PYTHON) validation/make_report.py --whirl $(BIN) --out docs/report.md
 
 sanitize:
 	$(MAKE) test BUILD_SUFFIX=-san OPT=-O1 \
