@@ -30,6 +30,8 @@ import sys
 import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.join(ROOT, "scripts"))
+from figures.common import parse_tsv  # noqa: E402  (the TSV parser make figures uses)
 
 
 def whirl(exe, args):
@@ -40,11 +42,12 @@ def whirl(exe, args):
 
 
 def tsv(text):
-    lines = [ln for ln in text.splitlines() if ln.strip()]
-    if not lines:
+    """whirl's TSV as a list of row dicts (figures.common.parse_tsv, shared with make figures)."""
+    if not text.strip():
         return []
-    head = lines[0].split("\t")
-    return [dict(zip(head, map(float, ln.split("\t")))) for ln in lines[1:]]
+    cols = parse_tsv(text, "whirl")
+    names = list(cols)
+    return [{k: float(cols[k][i]) for k in names} for i in range(len(cols[names[0]]))]
 
 
 def must(exe, args):
