@@ -48,7 +48,7 @@ BENCH_BIN := $(BENCH_SRC:tests/%.c=$(BUILD)/tests/%)
 DEB_PKGS := libsundials-dev liblapacke-dev liblapack-dev libarpack2-dev libgsl-dev libhdf5-dev \
             libinih-dev pkg-config python3-matplotlib python3-h5py python3-numpy python3-pil
 
-.PHONY: all test bench figures deps sanitize clean validate run memcheck fuzz
+.PHONY: all test bench figures deps sanitize clean validate run memcheck fuzz report
 all: $(LIB) $(BIN)
 
 # V=1 shows the full command lines
@@ -94,6 +94,10 @@ figures: all
 
 validate: all
 	@BIN=$(BIN) sh validation/run.sh
+
+# docs/report.md + docs/figures/report/*.png (cache: build/report-cache/; REPORT_QUICK=1: coarse grids)
+report: all
+	$(PYTHON) validation/make_report.py --whirl $(BIN) --out docs/report.md
 
 sanitize:
 	$(MAKE) test BUILD_SUFFIX=-san OPT=-O1 \
