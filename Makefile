@@ -48,7 +48,7 @@ BENCH_BIN := $(BENCH_SRC:tests/%.c=$(BUILD)/tests/%)
 DEB_PKGS := libsundials-dev liblapacke-dev liblapack-dev libarpack2-dev libgsl-dev libhdf5-dev \
             libinih-dev pkg-config python3-matplotlib python3-h5py python3-numpy python3-pil
 
-.PHONY: all test bench figures deps sanitize clean validate run memcheck fuzz
+.PHONY: all test bench figures deps sanitize clean validate run memcheck fuzz check-paraview
 all: $(LIB) $(BIN)
 
 # V=1 shows the full command lines
@@ -127,7 +127,7 @@ fuzz: all
 	$(FUZZ_CC) $(PKG_CFLAGS) tests/fuzz/fuzz_scene.c src/io/scene.c src/core/error.c src/model/params.c \
 	  -linih -lm -o build/fuzz/fuzz_scene
 	$(FUZZ_CC) $(PKG_CFLAGS) tests/fuzz/fuzz_opts.c src/cli/cmd_linear.c src/cli/opts.c src/cli/problem.c \
-	  src/model/linear.c src/model/params.c src/io/h5.c src/io/output.c src/io/tsv.c src/io/scene.c \
+	  src/model/linear.c src/model/params.c src/io/h5.c src/io/output.c src/io/tsv.c src/io/scene.c src/io/xdmf.c \
 	  src/core/error.c $(PKG_LIBS) -lm -o build/fuzz/fuzz_opts
 	cd build/fuzz && ./fuzz_scene -max_total_time=$(FUZZ_TIME) -artifact_prefix=crash-scene- corpus-scene > scene.log 2>&1 || { tail -n 40 scene.log; exit 1; }; tail -n 1 scene.log
 	cd build/fuzz && ./fuzz_opts -max_total_time=$(FUZZ_TIME) -close_fd_mask=1 -artifact_prefix=crash-opts- corpus-opts > opts.log 2>&1 || { grep -v '^whirl linear: ' opts.log | tail -n 40; exit 1; }; tail -n 1 opts.log
@@ -241,6 +241,35 @@ deps:
 	  echo "make deps: installing$$missing" >&2; \
 	  apt-get update && DEBIAN_FRONTEND=noninteractive apt-get install -y $(DEB_PKGS); \
 	else echo "make deps: all packages present" >&2; fi
+
+# ParaView's XDMF3 and legacy XDMF readers on a rod run (with and without
+# twist) and a linear --shape file: points, cells, arrays and time steps
+# against the HDF5 file, a Tube by radius coloured by tension rendered to
+# build/check-paraview/*.png.  Not part of `make test` (heavy packages, an X
+# server): installs them when missing.
+PV_PKGS := paraview python3-paraview xvfb xauth
+PV_RUN := --set rod.segments=20 --set numerics.t_end=60 --set output.interval=5
+check-paraview: all
+	@missing=""; for p in $(PV_PKGS); do \
+	  dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q "install ok installed" || missing="$$missing $$p"; \
+	done; \
+	if [ -n "$$missing" ]; then \
+	  echo "make check-paraview: installing$$missing" >&2; \
+	  apt-get update && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends $$missing; \
+	fi
+	@mkdir -p $(BUILD)/check-paraview
+	@d=$$(mktemp -d) && trap 'rm -rf "$$d"' EXIT && st=0 && \
+	$(BIN) run scenes/default.ini -o $$d/rod.h5 $(PV_RUN) >/dev/null 2>&1 && \
+	$(BIN) run scenes/default.ini -o $$d/twist.h5 $(PV_RUN) --set rod.twist=true >/dev/null 2>&1 && \
+	$(BIN) linear --shape --sp 10 --frames 12 -o $$d/shape.h5 >/dev/null 2>&1 || \
+	  { echo "make check-paraview: a whirl run failed" >&2; exit 1; }; \
+	for f in rod twist shape; do \
+	  echo "== $$f.xmf"; \
+	  xvfb-run -a pvpython scripts/check_paraview.py $$d/$$f.xmf $(BUILD)/check-paraview/$$f.png \
+	    >$$d/$$f.out 2>$$d/$$f.log || st=1; \
+	  grep -E '^(ok|FAIL|RESULT)' $$d/$$f.out; \
+	  grep -q '^RESULT checks failed=0' $$d/$$f.out || { st=1; tail -n 5 $$d/$$f.log; }; \
+	done; exit $$st
 
 clean:
 	rm -rf build build-san lib bin

@@ -57,4 +57,15 @@ int whirl_h5_read_attr_double(const char *file, const char *obj, const char *nam
 int whirl_h5_read_attr_string(const char *file, const char *obj, const char *name, char *buf,
                               size_t cap);
 
+/* Views for the XDMF description (HDF5 >= 1.10 reads them): the rows
+ * first..first+count-1 of dataset src (rank 2..4) as virtual datasets
+ * dst_group/000000, ... (row k named by k, six digits), each the row of
+ * src itself (no copy; the source named "." is this file). */
+int whirl_h5_view_rows(whirl_h5 *h, const char *src, const char *dst_group, size_t first,
+                       size_t count);
+
+/* A dataset of 64-bit signed integers (rank 1..4), like whirl_h5_write. */
+int whirl_h5_write_long(whirl_h5 *h, const char *path, int rank, const size_t *dims,
+                        const long *data, const char *units, const char *description);
+
 #endif

@@ -17,6 +17,7 @@
 #include "whirl/linear.h"
 #include "whirl/output.h"
 #include "whirl/tsv.h"
+#include "whirl/xdmf.h"
 
 typedef struct {
   cli_problem pb;
@@ -91,8 +92,8 @@ static int write_shape(const linear_args *a, const whirl_linear *lin, const doub
         (st = whirl_output_observables(h, &o, NULL)) ||
         (st = whirl_output_shape(h, a->frames, a->points, r))) {
       whirl_h5_abort(h);
-    } else {
-      st = whirl_h5_commit(h);
+    } else if ((st = whirl_h5_commit(h)) == WHIRL_OK) {
+      st = whirl_xdmf_shape_write(a->out, a->frames, a->points);
     }
   }
   return st;

@@ -319,6 +319,24 @@ static int open_rod(const whirl_scene *sc, const char *out_path, const char *com
   return st;
 }
 
+/* What the XDMF file shows of /series (times: NULL for the views). */
+static void xdmf_describe(const frames *fr, whirl_xdmf *x, const double *times, int nt)
+{
+  *x = (whirl_xdmf){.geometry = "/series/r", .nodes = fr->nodes, .frames = nt, .times = times,
+                    .with_radius = 1};
+  x->array[x->narrays++] = (whirl_xdmf_array){"tension", "/series/tension", WHIRL_XDMF_CELL, 1};
+  if (fr->has_twist) {
+    x->array[x->narrays++] = (whirl_xdmf_array){"twist", "/series/twist", WHIRL_XDMF_CELL, 1};
+  }
+}
+
+static int xdmf_views(const whirl_scene *sc, const frames *fr)
+{
+  whirl_xdmf x;
+  xdmf_describe(fr, &x, NULL, fr->flushed);
+  return whirl_xdmf_views(fr->h, &x, sc->phys.radius / sc->phys.length);
+}
+
 /* The rest of the frames, observables, solver, complete; close; XDMF. */
 static int close_rod(const whirl_scene *sc, const char *out_path, frames *fr,
                      const whirl_run_result *res, int complete)
@@ -327,7 +345,8 @@ static int close_rod(const whirl_scene *sc, const char *out_path, frames *fr,
   /* the last frame's state too: a finished or stopped file can be resumed */
   if ((st = save_state(fr)) || (st = whirl_output_observables(fr->h, &res->obs, &sc->phys)) ||
       (st = write_solver(fr->h, res)) ||
-      (st = whirl_h5_attr_int(fr->h, "/", "complete", complete))) {
+      (st = whirl_h5_attr_int(fr->h, "/", "complete", complete)) ||
+      (st = xdmf_views(sc, fr))) {
     whirl_h5_commit(fr->h);
     fr->h = NULL;
     return st;
@@ -337,12 +356,6 @@ static int close_rod(const whirl_scene *sc, const char *out_path, frames *fr,
   if (st != WHIRL_OK) {
     return st;
   }
-  char xmf[1024];
-  const char *base = strrchr(out_path, '/');
-  base = base ? base + 1 : out_path;
-  const size_t len = strlen(out_path);
-  snprintf(xmf, sizeof xmf, "%.*s.xmf",
-           (int)(len > 3 && strcmp(out_path + len - 3, ".h5") == 0 ? len - 3 : len), out_path);
   /* the XDMF lists every frame of the file, resumed runs' earlier ones too */
   double *times = malloc((size_t)fr->flushed * sizeof *times);
   size_t nt = 0;
@@ -351,7 +364,9 @@ static int close_rod(const whirl_scene *sc, const char *out_path, frames *fr,
     free(times);
     return whirl_error_set(WHIRL_EIO, "%s: cannot read the times back for the XDMF", out_path);
   }
-  st = whirl_xdmf_write(xmf, base, times, (int)nt, fr->nodes);
+  whirl_xdmf x;
+  xdmf_describe(fr, &x, times, (int)nt);
+  st = whirl_xdmf_write(out_path, &x);
   free(times);
   return st;
 }

@@ -9,6 +9,7 @@
 
 #include "whirl/error.h"
 #include "whirl/version.h"
+#include "whirl/xdmf.h"
 
 int whirl_output_root(whirl_h5 *h, const char *model, const char *command, int complete)
 {
@@ -178,6 +179,9 @@ int whirl_output_shape(whirl_h5 *h, int frames, int points, const double *r)
         !(st = whirl_h5_write(h, "/shape/t", 1, &dt, t, "period", "time of each snapshot"))) {
       st = whirl_h5_write(h, "/shape/r", 3, dims, r, "L",
                           "centreline x, y, z in the lab frame, [time][point][xyz]");
+    }
+    if (st == WHIRL_OK) { /* what its XDMF file reads (whirl_xdmf_shape_write) */
+      st = whirl_xdmf_shape_views(h, frames, points);
     }
   }
   free(s);
