@@ -265,10 +265,15 @@ check-paraview: all
 	  { echo "make check-paraview: a whirl run failed" >&2; exit 1; }; \
 	for f in rod twist shape; do \
 	  echo "== $$f.xmf"; \
-	  xvfb-run -a pvpython scripts/check_paraview.py $$d/$$f.xmf $(BUILD)/check-paraview/$$f.png \
-	    >$$d/$$f.out 2>$$d/$$f.log || st=1; \
+	  for try in 1 2; do \
+	    xvfb-run -a pvpython scripts/check_paraview.py $$d/$$f.xmf $(BUILD)/check-paraview/$$f.png \
+	      >$$d/$$f.out 2>$(BUILD)/check-paraview/$$f.log; rc=$$?; \
+	    grep -q '^RESULT' $$d/$$f.out && break; \
+	    echo "(pvpython died without a result, exit $$rc: once more; $(BUILD)/check-paraview/$$f.log)"; \
+	    cp $(BUILD)/check-paraview/$$f.log $(BUILD)/check-paraview/$$f.crash$$try.log; \
+	  done; \
 	  grep -E '^(ok|FAIL|RESULT)' $$d/$$f.out; \
-	  grep -q '^RESULT checks failed=0' $$d/$$f.out || { st=1; tail -n 5 $$d/$$f.log; }; \
+	  [ $$rc -eq 0 ] && grep -q '^RESULT checks failed=0' $$d/$$f.out || st=1; \
 	done; exit $$st
 
 clean:
