@@ -61,16 +61,17 @@ expect "unknown actuation" 2 $BIN steady --actuation B --no-twist --sp 1:10:2
 
 expect "rod run" 0 $BIN run scenes/rod-sp10.ini -o "$TMPD/rod.h5" --set output.interval=100
 [ -s "$TMPD/rod.h5" ] && [ -s "$TMPD/rod.xmf" ] && ok "h5 and xmf written" || bad "h5 and xmf" "$(ls "$TMPD")"
-grep -q 'rod.h5:/series/r' "$TMPD/rod.xmf" && ok "xmf points into the h5" || bad "xmf" "no reference"
+grep -q 'rod.h5:/xdmf/series/r/000000' "$TMPD/rod.xmf" && ok "xmf points into the h5" || bad "xmf" "no reference"
 /usr/bin/python3 - "$TMPD/rod.h5" "$TMPD/rod.xmf" <<'PY' && ok "xmf well formed, its dimensions those of /series/r" || bad "xmf and h5" "mismatch"
 import sys, h5py, xml.dom.minidom
 f = h5py.File(sys.argv[1], "r")
 r = f["series/r"]
 doc = xml.dom.minidom.parse(sys.argv[2])
 grids = [g for g in doc.getElementsByTagName("Grid") if g.getAttribute("GridType") == "Uniform"]
-dims = [d.getAttribute("Dimensions") for d in doc.getElementsByTagName("DataItem") if d.getAttribute("Format") == "HDF"]
+geo = [g.getElementsByTagName("Geometry")[0].getElementsByTagName("DataItem")[0] for g in grids]
 assert len(grids) == r.shape[0], (len(grids), r.shape)
-assert all(d == "%d %d 3" % (r.shape[0], r.shape[1]) for d in dims), dims[:1]
+# each grid: one frame's positions, a whole dataset (tests/cli_xdmf.sh checks the rest)
+assert all(d.getAttribute("Dimensions") == "%d 3" % r.shape[1] for d in geo), geo[0].toxml()
 assert f["series/tension"].shape == (r.shape[0], r.shape[1] - 1)
 assert f["solver"].attrs["steps"] > 0 and f.attrs["complete"] == 1
 PY
