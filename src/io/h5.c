@@ -1066,11 +1066,35 @@ int whirl_h5_read_attr_string(const char *file, const char *obj, const char *nam
 
 /* ---- views (virtual datasets, HDF5 >= 1.10) ---------------------------- */
 
+/* The string attribute "units" of the open object o into buf ("" if none). */
+static void units_of(hid_t o, char *buf, size_t cap)
+{
+  buf[0] = '\0';
+  if (H5Aexists(o, "units") <= 0) {
+    return;
+  }
+  hid_t a = H5Aopen(o, "units", H5P_DEFAULT);
+  hid_t t = a >= 0 ? H5Aget_type(a) : H5I_INVALID_HID;
+  if (t >= 0 && H5Tget_class(t) == H5T_STRING && !H5Tis_variable_str(t) &&
+      H5Tget_size(t) < cap && H5Aread(a, t, buf) >= 0) {
+    buf[H5Tget_size(t)] = '\0';
+  } else {
+    buf[0] = '\0';
+  }
+  if (t >= 0) {
+    (void)H5Tclose(t);
+  }
+  if (a >= 0) {
+    (void)H5Aclose(a);
+  }
+}
+
 /* One row-view dst of the open dataset src (space fs, dims d of rank r):
  * the row `row` of src, without copying it (source file "." = this file). */
 static int view_row(const whirl_h5 *h, const char *src, hid_t fs, int rank, const hsize_t *d,
-                    hsize_t row, const char *dst, hid_t lcpl)
+                    hsize_t row, const char *dst, hid_t lcpl, const char *units)
 {
+  char what[1100];
   hsize_t start[MAX_RANK] = {0}, count[MAX_RANK];
   count[0] = 1;
   start[0] = row;
@@ -1084,6 +1108,12 @@ static int view_row(const whirl_h5 *h, const char *src, hid_t fs, int rank, cons
   hid_t v = ok ? H5Dcreate2(h->file, dst, H5T_NATIVE_DOUBLE, vs, lcpl, dcpl, H5P_DEFAULT)
                : H5I_INVALID_HID;
   ok = v >= 0;
+  if (ok) { /* every dataset has units and a description (docs/output.md) */
+    snprintf(what, sizeof what, "frame %llu of %s (a view, for the XDMF file)",
+             (unsigned long long)row, src);
+    ok = attr_put_string(h, dst, v, "units", units[0] ? units : "1") == WHIRL_OK &&
+         attr_put_string(h, dst, v, "description", what) == WHIRL_OK;
+  }
   if (v >= 0) {
     (void)H5Dclose(v);
   }
@@ -1117,12 +1147,14 @@ int whirl_h5_view_rows(whirl_h5 *h, const char *src, const char *dst_group, size
                          first + count, (unsigned long long)d[0]);
   }
   hid_t lcpl = H5I_INVALID_HID;
+  char units[256];
   if (st == WHIRL_OK) {
+    units_of(ds, units, sizeof units);
     st = lcpl_make(h, dst_group, &lcpl);
   }
   for (size_t k = first; k < first + count && st == WHIRL_OK; k++) {
     snprintf(dst, sizeof dst, "%s/%06zu", dst_group, k);
-    st = view_row(h, src, fs, rank, d, (hsize_t)k, dst, lcpl);
+    st = view_row(h, src, fs, rank, d, (hsize_t)k, dst, lcpl, units);
   }
   if (lcpl >= 0) {
     (void)H5Pclose(lcpl);
