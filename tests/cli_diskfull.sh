@@ -82,7 +82,7 @@ PY
   fi
   # an XDMF beside it describes exactly the frames stored (none if no file)
   if [ -e "$MNT/o.xmf" ]; then
-    nx=$(grep -c '<Grid Name="t' "$MNT/o.xmf")
+    nx=$(grep -c '<Grid Name="frame' "$MNT/o.xmf")
     nh=$(/usr/bin/python3 -c "import sys, h5py; print(h5py.File(sys.argv[1], 'r')['series/time'].shape[0])" "$MNT/o.h5" 2>/dev/null)
     [ "$nx" = "${nh:-none}" ] && ok "$size: the XDMF lists the $nx stored frames" || bad "$size: XDMF" "$nx frames, file ${nh:-none}"
   fi

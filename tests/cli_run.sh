@@ -144,7 +144,7 @@ PY
 # new file lacks (issue 9, defect 13); a failed one rewrites it
 check_xmf() { # NAME H5 XMF
   if [ -e "$3" ]; then
-    nx=$(grep -c '<Grid Name="t' "$3")
+    nx=$(grep -c '<Grid Name="frame' "$3")
     nh=$(/usr/bin/python3 -c "import sys, h5py; print(h5py.File(sys.argv[1], 'r')['series/time'].shape[0])" "$2")
     [ "$nx" = "$nh" ] && ok "$1: the XDMF lists the file's $nh frames" || bad "$1: stale XDMF" "$nx frames listed, $nh in the file"
   else

@@ -12,6 +12,7 @@
 #include "whirl/dynamics.h"
 #include "whirl/error.h"
 #include "whirl/h5.h"
+#include "whirl/outpath.h"
 #include "whirl/output.h"
 #include "whirl/run.h"
 #include "whirl/steady.h"
@@ -71,6 +72,9 @@ static void discard_xmf(frames *fr);
 
 /* a dataset's header and attributes, at most */
 #define DATASET_BYTES 4096
+/* one per-frame view of the XDMF file (a virtual dataset: its header, its
+ * mapping and its two attributes; measured 440 B) */
+#define VIEW_BYTES 1024
 
 static double now(void)
 {
@@ -414,12 +418,31 @@ static int open_rod(const whirl_scene *sc, const char *out_path, const char *com
   return st;
 }
 
-/* OUT.xmf for OUT.h5 (its .h5 replaced, else .xmf added). */
+/* What the XDMF file shows of /series (times: NULL for the views). */
+static void xdmf_describe(const frames *fr, whirl_xdmf *x, const double *times, int nt)
+{
+  *x = (whirl_xdmf){.geometry = "/series/r", .nodes = fr->nodes, .frames = nt, .times = times,
+                    .with_radius = 1};
+  x->array[x->narrays++] = (whirl_xdmf_array){"tension", "/series/tension", WHIRL_XDMF_CELL, 1};
+  if (fr->has_twist) {
+    x->array[x->narrays++] = (whirl_xdmf_array){"twist", "/series/twist", WHIRL_XDMF_CELL, 1};
+  }
+}
+
+/* The per-frame views the XDMF file reads, in the open file (before its commit). */
+static int xdmf_views(const whirl_scene *sc, const frames *fr)
+{
+  whirl_xdmf x;
+  xdmf_describe(fr, &x, NULL, fr->flushed);
+  return whirl_xdmf_views(fr->h, &x, sc->phys.radius / sc->phys.length);
+}
+
+/* OUT.xmf for OUT.h5 (whirl_outpath_xmf: the name the output check claimed). */
 static void xmf_name(const char *out_path, char *xmf, size_t cap)
 {
-  const size_t len = strlen(out_path);
-  snprintf(xmf, cap, "%.*s.xmf",
-           (int)(len > 3 && strcmp(out_path + len - 3, ".h5") == 0 ? len - 3 : len), out_path);
+  if (whirl_outpath_xmf(out_path, xmf, cap) != 0) {
+    xmf[0] = '\0';
+  }
 }
 
 /* An XDMF file describes the HDF5 file it sits beside: once that is
@@ -429,8 +452,20 @@ static void discard_xmf(frames *fr)
   if (fr->xmf_stale != NULL) {
     char xmf[1024];
     xmf_name(fr->xmf_stale, xmf, sizeof xmf);
-    (void)unlink(xmf);
+    if (xmf[0] != '\0') {
+      (void)unlink(xmf);
+    }
     fr->xmf_stale = NULL;
+  }
+}
+
+/* Removes OUT.xmf beside out_path, if any. */
+static void discard_xmf_of(const char *out_path)
+{
+  char xmf[1024];
+  xmf_name(out_path, xmf, sizeof xmf);
+  if (xmf[0] != '\0') {
+    (void)unlink(xmf);
   }
 }
 
@@ -438,8 +473,6 @@ static void discard_xmf(frames *fr)
 static int write_xmf(const char *out_path, frames *fr)
 {
   char xmf[1024];
-  const char *base = strrchr(out_path, '/');
-  base = base ? base + 1 : out_path;
   xmf_name(out_path, xmf, sizeof xmf);
   double *times = malloc((size_t)(fr->flushed > 0 ? fr->flushed : 1) * sizeof *times);
   size_t nt = 0;
@@ -452,7 +485,9 @@ static int write_xmf(const char *out_path, frames *fr)
     (void)unlink(xmf);
     return whirl_error_cause(WHIRL_EIO, "%s: cannot read the times back for the XDMF", out_path);
   }
-  const int st = whirl_xdmf_write(xmf, base, times, (int)nt, fr->nodes);
+  whirl_xdmf x;
+  xdmf_describe(fr, &x, times, (int)nt);
+  const int st = whirl_xdmf_write(out_path, &x);
   free(times);
   return st;
 }
@@ -466,23 +501,23 @@ static int close_rod(const whirl_scene *sc, const char *out_path, frames *fr,
   int st = WHIRL_OK;
   if (!fr->io_error &&
       ((st = save_state(fr)) || (st = whirl_output_observables(fr->h, &res->obs, &sc->phys)) ||
-       (st = write_solver(fr->h, res)) || (st = whirl_h5_flush(fr->h)) ||
+       (st = write_solver(fr->h, res)) || (st = xdmf_views(sc, fr)) ||
+       (st = whirl_h5_flush(fr->h)) ||
        (complete && (st = whirl_h5_attr_int(fr->h, "/", "complete", 1))))) {
     fr->io_error = 1;
   }
   if (fr->io_error) { /* the failed write's message is pending: the first error wins */
     rollback(fr);
     const int published = fr->have_ck; /* the first checkpoint publishes */
-    int cst = WHIRL_OK;
     if (published) {
-      cst = whirl_h5_commit(fr->h);
+      /* no views: on a full disk they would eat the reserve the close needs;
+       * a failure to close is appended to the first error */
+      (void)whirl_h5_commit(fr->h);
     } else {
       whirl_h5_abort(fr->h); /* nothing stored: no file under the final name */
     }
     fr->h = NULL;
-    if (published && cst == WHIRL_OK) {
-      (void)write_xmf(out_path, fr); /* best effort: none is better than a stale one */
-    }
+    discard_xmf_of(out_path); /* without views an XDMF file would show nothing */
     if (!published) {
       whirl_error_note("nothing was stored");
       return WHIRL_EIO;
@@ -553,6 +588,9 @@ void whirl_run_estimate(const whirl_scene *sc, double *memory, double *disk)
   d += 11 * (double)whirl_h5_append_bound(1, (size_t)nframes);
   /* /checkpoint: y and yp of the state (and the crank's angle and rate) */
   d += 2 * 8 * (unknowns + 2) + 2 * DATASET_BYTES;
+  /* /xdmf: a view per frame of r, tension (and twist), connectivity, radius */
+  d += (double)nframes * (2 + (sc->twist ? 1 : 0)) * VIEW_BYTES + 2 * DATASET_BYTES +
+       8 * 3 * nodes;
   *disk = d + FILE_HEADER_BYTES + text + RESERVE_BYTES;
   /* nframes in memory, and the band matrices (IDA's with its pivoting
    * rows, whirl's copy, the initial solve's) and some 40 vectors */
