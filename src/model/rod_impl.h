@@ -1,0 +1,93 @@
+/* rod_impl.h: private to src/model/rod*.c, not API (whirl/rod.h is): the
+ * rod's workspace struct, the indexing of its work arrays, the small vector
+ * helpers, and the internal functions the files share (named whirl_rod_* only
+ * because libwhirl.so exports nothing else; no header outside src/model/
+ * declares them).
+ *
+ * The files: rod.c (workspace, unknowns, clamp, geometry and kinematics from
+ * y and ydot), rod_residual.c (forces and the residual), rod_observables.c
+ * (energy, Tz and its gradients, twist, observables, power), rod_jacobian.c
+ * (the analytic Jacobian).
+ */
+#ifndef WHIRL_MODEL_ROD_IMPL_H
+#define WHIRL_MODEL_ROD_IMPL_H
+
+#include <math.h>
+
+#include "whirl/rod.h"
+
+struct whirl_rod {
+  whirl_rod_params p;
+  int n;        /* segments N */
+  double ds;    /* 1/N */
+  double x0[3]; /* anchor */
+  double t0[3]; /* clamped tangent */
+  double load[3];
+  double ge0[3]; /* dE_0/de_{-1} of the last force evaluation (clamp power) */
+  double azimuth; /* the clamp's azimuth about z (0 but in tests) */
+  int pin;        /* actuation A: a pin with the couple m, tangent free */
+  double m[3];
+  /* work arrays, one per node or edge */
+  double *x;   /* (N+2) x 3 positions, from the ghost node */
+  double *v;   /* (N+2) x 3 velocities seen by the fluid */
+  double *e;   /* (N+1) x 3 edges, from the ghost edge */
+  double *f;   /* (N+2) x 3 node forces */
+  double *lam; /* N tensions of the edges 0..N-1 */
+  /* twist (nb == 5) */
+  int nb;      /* unknowns per block: 4, or 5 with the material angle */
+  double pole[3], dir[3]; /* reference frames: minimal rotation of dir from pole = t_0 */
+  double *th, *thd; /* N material angles and their rates */
+  double *fth;      /* N generalised forces on the angles */
+};
+
+/* Node i (i = -1..N) and edge j (j = -1..N-1) in the arrays, which are stored
+ * from the ghost: node i at index i + 1, edge j at j + 1. */
+#define X(rod, i) ((rod)->x + 3 * ((i) + 1))
+#define V(rod, i) ((rod)->v + 3 * ((i) + 1))
+#define F(rod, i) ((rod)->f + 3 * ((i) + 1))
+#define E(rod, j) ((rod)->e + 3 * ((j) + 1))
+
+static inline double dot3(const double *a, const double *b)
+{
+  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+
+static inline void cross3(const double *a, const double *b, double *c)
+{
+  c[0] = a[1] * b[2] - a[2] * b[1];
+  c[1] = a[2] * b[0] - a[0] * b[2];
+  c[2] = a[0] * b[1] - a[1] * b[0];
+}
+
+/* d/de of a function of t = e/|e| with gradient g in t: (I - t t^T) g / |e|. */
+static inline void through_unit(const double *e, const double *g, double *out)
+{
+  const double len = sqrt(dot3(e, e)), tg = dot3(e, g) / len;
+  for (int d = 0; d < 3; d++) {
+    out[d] = (g[d] - tg * e[d] / len) / len;
+  }
+}
+
+/* Weight of vertex i in the bending energy: half at the anchor. */
+static inline double vertex_weight(int i) { return i == 0 ? 0.5 : 1.0; }
+
+/* Length of vertex i's cell: ds, and ds/2 from the anchor to edge 0. */
+static inline double twist_cell(const whirl_rod *rod, int i)
+{
+  return i == 0 ? 0.5 * rod->ds : rod->ds;
+}
+
+/* rod.c: geometry and kinematics into the work arrays */
+void whirl_rod_unpack(whirl_rod *rod, const double *y);
+void whirl_rod_velocities(whirl_rod *rod, double omega, const double *yp);
+double whirl_rod_ref_twist(const double *p, const double *a, const double *b, double *ga,
+                           double *gb);
+double whirl_rod_vertex_twist(const whirl_rod *rod, int i, double *ta, double *tb, double *ga,
+                              double *gb);
+double whirl_rod_spin(const whirl_rod *rod, int j, double omega, double *dw);
+
+/* rod_residual.c: forces */
+void whirl_rod_edge_drag(const whirl_rod *rod, int j, double *fj);
+void whirl_rod_node_forces(whirl_rod *rod, double omega);
+
+#endif

@@ -1,0 +1,477 @@
+/* rod_jacobian.c: the analytic Jacobian dF/dy + cj dF/dydot of the rod's
+ * residual (rod_residual.c), term by term into the band: drag, bending,
+ * tensions and constraints, the pin's couple, and with twist the twist
+ * energy's Hessian and the spin drag (docs/model.md section 2, "The
+ * Jacobian and its sparsity").
+ */
+#include "model/rod_impl.h"
+
+#include <math.h>
+#include <string.h>
+
+/* Column of node i's x_d, or of lambda_j, in the unknowns; -1 if clamped. */
+static int col_x(const whirl_rod *rod, int i, int d) { return i >= 1 ? rod->nb * (i - 1) + d : -1; }
+
+static int col_lam(const whirl_rod *rod, int j) { return rod->nb * j + 3; }
+
+/* Adds s * m to the rows of node a (force rows) and the columns of node b. */
+static void add_block(const whirl_rod *rod, whirl_band *jac, int a, int b, double s,
+                      const double *m)
+{
+  if (a < 1 || b < 1) {
+    return;
+  }
+  for (int p = 0; p < 3; p++) {
+    for (int q = 0; q < 3; q++) {
+      *whirl_band_at(jac, col_x(rod, a, p), col_x(rod, b, q)) += s * m[3 * p + q];
+    }
+  }
+}
+
+static void set_cross(const double *a, double m[3][3])
+{
+  m[0][0] = m[1][1] = m[2][2] = 0;
+  m[0][1] = -a[2];
+  m[0][2] = a[1];
+  m[1][0] = a[2];
+  m[1][2] = -a[0];
+  m[2][0] = -a[1];
+  m[2][1] = a[0];
+}
+
+/* Edge j's drag: f = ds [vbar + (r-1)(t.vbar) t], vbar = (v_j + v_{j+1})/2,
+ * v = xdot + Omega e_z x x; node rows over ds get f/2 each. */
+static void jac_drag(whirl_rod *rod, int j, double omega, double cj, whirl_band *jac)
+{
+  const double *e = E(rod, j), rm1 = rod->p.drag_ratio - 1;
+  const double len = sqrt(dot3(e, e));
+  double t[3], vm[3], a[3][3], b[3][3], dv[3][3], m[3][3];
+  for (int d = 0; d < 3; d++) {
+    t[d] = e[d] / len;
+    vm[d] = 0.5 * (V(rod, j)[d] + V(rod, j + 1)[d]);
+  }
+  const double tv = dot3(t, vm);
+  /* dvbar/dx of either node: (Omega [e_z]x + cj I)/2 */
+  const double w[3][3] = {{cj, -omega, 0}, {omega, cj, 0}, {0, 0, cj}};
+  for (int p = 0; p < 3; p++) {
+    for (int q = 0; q < 3; q++) {
+      a[p][q] = (p == q) + rm1 * t[p] * t[q]; /* df/dvbar over ds */
+      /* df/de over ds = (r-1) [t vbar^T + (t.vbar) I] (I - t t^T)/|e| */
+      double acc = 0;
+      for (int k = 0; k < 3; k++) {
+        const double lhs = t[p] * vm[k] + (p == k) * tv, proj = (k == q) - t[k] * t[q];
+        acc += lhs * proj;
+      }
+      b[p][q] = rm1 * acc / len;
+    }
+  }
+  for (int p = 0; p < 3; p++) {
+    for (int q = 0; q < 3; q++) {
+      double acc = 0;
+      for (int k = 0; k < 3; k++) {
+        acc += a[p][k] * w[k][q];
+      }
+      dv[p][q] = 0.5 * acc;
+    }
+  }
+  /* rows of node j and j+1 get 1/2 of df; f/ds per row, f carries ds */
+  for (int p = 0; p < 3; p++) {
+    for (int q = 0; q < 3; q++) {
+      m[p][q] = 0.5 * (dv[p][q] + b[p][q]); /* d(f/2)/dx_{j+1} / ds */
+    }
+  }
+  add_block(rod, jac, j, j + 1, 1, &m[0][0]);
+  add_block(rod, jac, j + 1, j + 1, 1, &m[0][0]);
+  for (int p = 0; p < 3; p++) {
+    for (int q = 0; q < 3; q++) {
+      m[p][q] = 0.5 * (dv[p][q] - b[p][q]); /* d(f/2)/dx_j / ds */
+    }
+  }
+  add_block(rod, jac, j, j, 1, &m[0][0]);
+  add_block(rod, jac, j + 1, j, 1, &m[0][0]);
+}
+
+/* Hessian of E_i = (2/ds) |c|^2 / d^2, c = e x f, d = |e||f| + e.f, in
+ * z = (e, f), then mapped to the nodes i-1, i, i+1 (docs/model.md). */
+static void jac_bend(whirl_rod *rod, int i, whirl_band *jac)
+{
+  const double *e = E(rod, i - 1), *f = E(rod, i);
+  const double le = sqrt(dot3(e, e)), lf = sqrt(dot3(f, f));
+  const double d = le * lf + dot3(e, f);
+  double c[3], jc[3][6], jtc[6], gd[6], h[6][6], ex[3][3], fx[3][3], cx[3][3];
+  cross3(e, f, c);
+  const double c2 = dot3(c, c);
+  set_cross(e, ex);
+  set_cross(f, fx);
+  set_cross(c, cx);
+  for (int p = 0; p < 3; p++) {
+    for (int q = 0; q < 3; q++) {
+      jc[p][q] = -fx[p][q];
+      jc[p][q + 3] = ex[p][q];
+    }
+  }
+  for (int a = 0; a < 6; a++) {
+    jtc[a] = jc[0][a] * c[0] + jc[1][a] * c[1] + jc[2][a] * c[2];
+  }
+  for (int k = 0; k < 3; k++) {
+    gd[k] = lf * e[k] / le + f[k];
+    gd[k + 3] = le * f[k] / lf + e[k];
+  }
+  const double d2 = d * d, d3 = d2 * d, d4 = d3 * d;
+  for (int a = 0; a < 6; a++) {
+    for (int b = 0; b < 6; b++) {
+      const int pa = a % 3, pb = b % 3, ea = a < 3, eb = b < 3;
+      double jj = jc[0][a] * jc[0][b] + jc[1][a] * jc[1][b] + jc[2][a] * jc[2][b];
+      double cc = 0, dd; /* sum_k c_k d2c_k, and d2d */
+      if (ea && !eb) {
+        cc = -cx[pa][pb];
+      } else if (!ea && eb) {
+        cc = -cx[pb][pa];
+      }
+      if (ea && eb) {
+        dd = lf * ((pa == pb) - e[pa] * e[pb] / (le * le)) / le;
+      } else if (!ea && !eb) {
+        dd = le * ((pa == pb) - f[pa] * f[pb] / (lf * lf)) / lf;
+      } else if (ea) {
+        dd = e[pa] / le * f[pb] / lf + (pa == pb);
+      } else {
+        dd = f[pa] / lf * e[pb] / le + (pa == pb);
+      }
+      h[a][b] = 2 * (jj + cc) / d2 - 4 * (jtc[a] * gd[b] + gd[a] * jtc[b]) / d3 -
+                2 * c2 * dd / d3 + 6 * c2 * gd[a] * gd[b] / d4;
+    }
+  }
+  /* E = (2/ds) phi; rows are over ds: factor 2/ds^2.  Nodes: e = x_i -
+   * x_{i-1}, f = x_{i+1} - x_i, so dz/dx has the signs below. */
+  const double s = 2 * vertex_weight(i) / (rod->ds * rod->ds);
+  if (i == 0) { /* z = (M e_0, e_0): H_00 = M Haa M + M Hab + Hba M + Hbb */
+    double mm[3][3], hm[6][3], m[3][3];
+    for (int p = 0; p < 3; p++) {
+      for (int q = 0; q < 3; q++) {
+        mm[p][q] = 2 * rod->t0[p] * rod->t0[q] - (p == q);
+      }
+    }
+    for (int a = 0; a < 6; a++) { /* H [M; I] */
+      for (int q = 0; q < 3; q++) {
+        double acc = h[a][q + 3];
+        for (int k = 0; k < 3; k++) {
+          acc += h[a][k] * mm[k][q];
+        }
+        hm[a][q] = acc;
+      }
+    }
+    for (int p = 0; p < 3; p++) { /* [M I] H [M; I] */
+      for (int q = 0; q < 3; q++) {
+        double acc = hm[p + 3][q];
+        for (int k = 0; k < 3; k++) {
+          acc += mm[p][k] * hm[k][q];
+        }
+        m[p][q] = acc;
+      }
+    }
+    add_block(rod, jac, 1, 1, s, &m[0][0]);
+    return;
+  }
+  const int node[3] = {i - 1, i, i + 1};
+  const double pe[3] = {-1, 1, 0}, pf[3] = {0, -1, 1};
+  for (int u = 0; u < 3; u++) {
+    for (int w = 0; w < 3; w++) {
+      double m[3][3];
+      for (int p = 0; p < 3; p++) {
+        for (int q = 0; q < 3; q++) {
+          m[p][q] = pe[u] * pe[w] * h[p][q] + pe[u] * pf[w] * h[p][q + 3] +
+                    pf[u] * pe[w] * h[p + 3][q] + pf[u] * pf[w] * h[p + 3][q + 3];
+        }
+      }
+      add_block(rod, jac, node[u], node[w], s, &m[0][0]);
+    }
+  }
+}
+
+/* Tension of edge j (j >= 1) on its nodes, and the constraint row. */
+static void jac_constraint(whirl_rod *rod, int j, whirl_band *jac)
+{
+  const double ds = rod->ds, l = rod->lam[j] / ds, *e = E(rod, j);
+  const double id[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  /* node j+1 row: -l e_j; node j row: +l e_j (all over ds) */
+  add_block(rod, jac, j + 1, j + 1, -l / ds, &id[0][0]);
+  add_block(rod, jac, j + 1, j, l / ds, &id[0][0]);
+  add_block(rod, jac, j, j + 1, l / ds, &id[0][0]);
+  add_block(rod, jac, j, j, -l / ds, &id[0][0]);
+  const int cl = col_lam(rod, j);
+  for (int d = 0; d < 3; d++) {
+    *whirl_band_at(jac, col_x(rod, j + 1, d), cl) += -e[d] / (ds * ds);
+    /* the constraint row (|e|^2 - ds^2)/(2 ds^2) sits in lambda_j's row */
+    *whirl_band_at(jac, cl, col_x(rod, j + 1, d)) += e[d] / (ds * ds);
+    if (j >= 1) {
+      *whirl_band_at(jac, col_x(rod, j, d), cl) += e[d] / (ds * ds);
+      *whirl_band_at(jac, cl, col_x(rod, j, d)) += -e[d] / (ds * ds);
+    }
+  }
+}
+
+/* ---- the twist terms' Jacobian, analytic -------------------------------- */
+
+static int col_th(const whirl_rod *rod, int j) { return rod->nb * j + 4; }
+
+/* A small dense block of local rows/columns scattered into the band;
+ * index -1 marks a clamped (non-)unknown. */
+static void scatter(whirl_band *jac, const int *rows, int nr, const int *cols, int nc,
+                    const double *m, double s)
+{
+  for (int a = 0; a < nr; a++) {
+    if (rows[a] < 0) {
+      continue;
+    }
+    for (int b = 0; b < nc; b++) {
+      if (cols[b] >= 0) {
+        *whirl_band_at(jac, rows[a], cols[b]) += s * m[a * nc + b];
+      }
+    }
+  }
+}
+
+/* S(g, t, l) = sum_k g_k d2 t_k / de de for t = e/|e|:
+ * [-(g t^T + t g^T + (g.t) I) + 3 (g.t) t t^T] / l^2, added to h (3 x 3). */
+static void add_unit_curv(const double *g, const double *t, double l, double *h)
+{
+  const double gt = dot3(g, t), c = 1 / (l * l);
+  for (int p = 0; p < 3; p++) {
+    for (int q = 0; q < 3; q++) {
+      h[3 * p + q] += c * (-(g[p] * t[q] + t[p] * g[q] + (p == q) * gt) + 3 * gt * t[p] * t[q]);
+    }
+  }
+}
+
+/* J^T M J' with J = (I - t t^T)/|e| for the two sides (3 x 3). */
+static void proj2(const double *ta, double la, const double *m, const double *tb, double lb,
+                  double *out)
+{
+  double tmp[9];
+  for (int p = 0; p < 3; p++) {
+    for (int q = 0; q < 3; q++) { /* M (I - tb tb^T) */
+      double acc = m[3 * p + q];
+      for (int k = 0; k < 3; k++) {
+        acc -= m[3 * p + k] * tb[k] * tb[q];
+      }
+      tmp[3 * p + q] = acc / lb;
+    }
+  }
+  for (int p = 0; p < 3; p++) {
+    for (int q = 0; q < 3; q++) { /* (I - ta ta^T) tmp */
+      double acc = tmp[3 * p + q];
+      for (int k = 0; k < 3; k++) {
+        acc -= ta[p] * ta[k] * tmp[3 * k + q];
+      }
+      out[3 * p + q] = acc / la;
+    }
+  }
+}
+
+/* Vertex i's twist energy k m^2/2: Hessian k (grad m grad m^T + m Hess m)
+ * over the local unknowns (x_{i-1}, x_i, x_{i+1}, theta_{i-1}, theta_i). */
+static void jac_twist_vertex(whirl_rod *rod, int i, whirl_band *jac)
+{
+  const double *p = rod->pole, *eb = E(rod, i), lb = sqrt(dot3(eb, eb));
+  const double *ea = i > 0 ? E(rod, i - 1) : NULL, la = ea ? sqrt(dot3(ea, ea)) : 1;
+  double a[3], b[3], bxp[3], pxa[3], axb[3], ga[3], gb[3];
+  for (int d = 0; d < 3; d++) {
+    b[d] = eb[d] / lb;
+    a[d] = ea ? ea[d] / la : rod->t0[d];
+  }
+  cross3(b, p, bxp);
+  cross3(p, a, pxa);
+  cross3(a, b, axb);
+  const double Y = dot3(p, axb), X = 1 + dot3(p, a) + dot3(a, b) + dot3(b, p);
+  const double r2 = X * X + Y * Y;
+  /* z = (a, b): Y_z, X_z; ref = -2 phi, phi = atan2(Y, X) */
+  double yz[6], xz[6], g[6], h[36];
+  for (int d = 0; d < 3; d++) {
+    yz[d] = bxp[d];
+    yz[d + 3] = pxa[d];
+    xz[d] = p[d] + b[d];
+    xz[d + 3] = a[d] + p[d];
+  }
+  for (int k = 0; k < 6; k++) {
+    g[k] = (X * yz[k] - Y * xz[k]) / r2;
+  }
+  double px[9];
+  set_cross(p, (double(*)[3])px);
+  for (int k = 0; k < 6; k++) {
+    for (int l = 0; l < 6; l++) {
+      double ykl = 0, xkl = 0;
+      if (k < 3 && l >= 3) { /* d2Y/da db = -[p]x, d2X/da db = I */
+        ykl = -px[3 * k + (l - 3)];
+        xkl = k == l - 3;
+      } else if (k >= 3 && l < 3) {
+        ykl = -px[3 * l + (k - 3)];
+        xkl = l == k - 3;
+      }
+      h[6 * k + l] = -2 * ((yz[k] * xz[l] - xz[k] * yz[l] + X * ykl - Y * xkl) / r2 -
+                           2 * g[k] * (X * xz[l] + Y * yz[l]) / r2);
+    }
+  }
+  for (int k = 0; k < 3; k++) {
+    ga[k] = -2 * g[k];
+    gb[k] = -2 * g[k + 3];
+  }
+  /* to the edges: gradients J g, Hessian blocks J H J + S */
+  double gea[3], geb[3], haa[9], hab[9], hba[9], hbb[9], blk[9];
+  through_unit(eb, gb, geb);
+  if (ea) {
+    through_unit(ea, ga, gea);
+  } else {
+    gea[0] = gea[1] = gea[2] = 0;
+  }
+  for (int p2 = 0; p2 < 3; p2++) {
+    for (int q = 0; q < 3; q++) {
+      blk[3 * p2 + q] = h[6 * (p2 + 3) + q + 3];
+    }
+  }
+  proj2(b, lb, blk, b, lb, hbb);
+  add_unit_curv(gb, b, lb, hbb);
+  if (ea) {
+    for (int p2 = 0; p2 < 3; p2++) {
+      for (int q = 0; q < 3; q++) {
+        blk[3 * p2 + q] = h[6 * p2 + q];
+      }
+    }
+    proj2(a, la, blk, a, la, haa);
+    add_unit_curv(ga, a, la, haa);
+    for (int p2 = 0; p2 < 3; p2++) {
+      for (int q = 0; q < 3; q++) {
+        blk[3 * p2 + q] = h[6 * p2 + q + 3];
+      }
+    }
+    proj2(a, la, blk, b, lb, hab);
+    for (int p2 = 0; p2 < 3; p2++) {
+      for (int q = 0; q < 3; q++) {
+        hba[3 * q + p2] = hab[3 * p2 + q];
+      }
+    }
+  } else {
+    memset(haa, 0, sizeof haa);
+    memset(hab, 0, sizeof hab);
+    memset(hba, 0, sizeof hba);
+  }
+  /* local unknowns: x_{i-1}, x_i, x_{i+1} (9), theta_{i-1}, theta_i (2) */
+  const double m = rod->th[i] - (i > 0 ? rod->th[i - 1] : 0) + whirl_rod_ref_twist(p, a, b, ga, gb);
+  const double k = rod->p.twist_stiffness / twist_cell(rod, i);
+  const double pe[3] = {-1, 1, 0}, pf[3] = {0, -1, 1};
+  double gm[11], hm[121];
+  int idx[11];
+  for (int u = 0; u < 3; u++) {
+    for (int d = 0; d < 3; d++) {
+      gm[3 * u + d] = pe[u] * gea[d] + pf[u] * geb[d];
+      idx[3 * u + d] = col_x(rod, i - 1 + u, d);
+    }
+  }
+  gm[9] = i > 0 ? -1 : 0;
+  gm[10] = 1;
+  idx[9] = i > 0 ? col_th(rod, i - 1) : -1;
+  idx[10] = col_th(rod, i);
+  for (int r = 0; r < 11; r++) {
+    for (int c = 0; c < 11; c++) {
+      double hh = 0;
+      if (r < 9 && c < 9) {
+        const int u = r / 3, w = c / 3, p2 = r % 3, q = c % 3;
+        hh = pe[u] * pe[w] * haa[3 * p2 + q] + pe[u] * pf[w] * hab[3 * p2 + q] +
+             pf[u] * pe[w] * hba[3 * p2 + q] + pf[u] * pf[w] * hbb[3 * p2 + q];
+      }
+      hm[11 * r + c] = k * (gm[r] * gm[c] + m * hh);
+    }
+  }
+  scatter(jac, idx, 11, idx, 11, hm, 1 / rod->ds);
+}
+
+/* Edge j's spin drag: rows theta_j: zeta w3; nodes j+1, j: +- zeta w3 dw,
+ * with w3 = Omega e_z/|e| - A/B + thetadot, A = e.(q x p), q = xdot_{j+1} -
+ * xdot_j, B = |e|^2 + |e| p.e, dw = dw3/dq = -(p x e)/B. */
+static void jac_spin(whirl_rod *rod, int j, double omega, double cj, whirl_band *jac)
+{
+  const double *e = E(rod, j), *p = rod->pole, len = sqrt(dot3(e, e)), zeta = rod->p.zeta;
+  double q[3], qxp[3], pxe[3], gb[3], dw[3], dwe[9], w3e[3], px[9];
+  for (int d = 0; d < 3; d++) {
+    q[d] = V(rod, j + 1)[d] - V(rod, j)[d];
+  }
+  q[0] += omega * e[1];
+  q[1] -= omega * e[0];
+  cross3(q, p, qxp);
+  cross3(p, e, pxe);
+  const double pe = dot3(p, e), A = dot3(e, qxp), B = len * len + len * pe;
+  const double w3 = omega * e[2] / len - A / B + rod->thd[j];
+  for (int d = 0; d < 3; d++) {
+    gb[d] = 2 * e[d] + pe * e[d] / len + len * p[d];
+    dw[d] = -pxe[d] / B;
+    w3e[d] = omega * ((d == 2) - e[2] * e[d] / (len * len)) / len - (qxp[d] * B - A * gb[d]) / (B * B);
+  }
+  set_cross(p, (double(*)[3])px);
+  for (int r = 0; r < 3; r++) {
+    for (int c = 0; c < 3; c++) { /* d(w3 dw)/de */
+      dwe[3 * r + c] = dw[r] * w3e[c] + w3 * (-px[3 * r + c] / B + pxe[r] * gb[c] / (B * B));
+    }
+  }
+  /* local rows: x_j (3), x_{j+1} (3), theta_j; columns the same; the
+   * y-derivatives through e, the cj ydot-derivatives through q and thetadot */
+  double m[49] = {0};
+  int idx[7];
+  for (int d = 0; d < 3; d++) {
+    idx[d] = col_x(rod, j, d);
+    idx[3 + d] = col_x(rod, j + 1, d);
+  }
+  idx[6] = col_th(rod, j);
+  for (int r = 0; r < 3; r++) {
+    for (int c = 0; c < 3; c++) {
+      const double de = dwe[3 * r + c], dq = cj * dw[r] * dw[c];
+      /* row node j+1: +zeta w3 dw; e = x_{j+1} - x_j, q likewise */
+      m[7 * (3 + r) + 3 + c] += de + dq;
+      m[7 * (3 + r) + c] += -de - dq;
+      m[7 * r + 3 + c] += -de - dq;
+      m[7 * r + c] += de + dq;
+    }
+    m[7 * (3 + r) + 6] += cj * dw[r];
+    m[7 * r + 6] -= cj * dw[r];
+    m[7 * 6 + 3 + r] += w3e[r] + cj * dw[r];
+    m[7 * 6 + r] -= w3e[r] + cj * dw[r];
+  }
+  m[7 * 6 + 6] = cj;
+  scatter(jac, idx, 7, idx, 7, m, zeta);
+}
+
+int whirl_rod_jacobian(whirl_rod *rod, double omega, double cj, const double *y,
+                       const double *yp, whirl_band *jac)
+{
+  whirl_band_zero(jac);
+  whirl_rod_unpack(rod, y);
+  whirl_rod_velocities(rod, omega, yp);
+  if (rod->nb == 5) {
+    for (int i = 0; i < rod->n; i++) {
+      jac_twist_vertex(rod, i, jac);
+    }
+    for (int j = 0; j < rod->n; j++) {
+      jac_spin(rod, j, omega, cj, jac);
+    }
+  }
+  for (int j = 0; j < rod->n; j++) {
+    jac_drag(rod, j, omega, cj, jac);
+  }
+  for (int i = rod->pin; i < rod->n; i++) {
+    jac_bend(rod, i, jac);
+  }
+  if (rod->pin) { /* -d/dx_1 of (m x e)/|e|^2 = -([m]x/|e|^2 - 2 (m x e) e^T/|e|^4) */
+    const double *e0 = E(rod, 0), l2 = dot3(e0, e0);
+    double mx[3][3], mxe[3], blk[3][3];
+    set_cross(rod->m, mx);
+    cross3(rod->m, e0, mxe);
+    for (int p = 0; p < 3; p++) {
+      for (int q = 0; q < 3; q++) {
+        blk[p][q] = -(mx[p][q] / l2 - 2 * mxe[p] * e0[q] / (l2 * l2));
+      }
+    }
+    add_block(rod, jac, 1, 1, 1 / rod->ds, &blk[0][0]);
+  }
+  for (int j = 0; j < rod->n; j++) {
+    jac_constraint(rod, j, jac);
+  }
+  return 0;
+}
