@@ -59,6 +59,15 @@ void whirl_rod_ids(const whirl_rod *rod, double *id);
 int whirl_rod_residual(whirl_rod *rod, double omega, const double *y, const double *yp,
                        double *res);
 
+/* The rate column of whirl_rod_residual at (Omega, y, ydot), times dom, into
+ * out[n]: F is affine in Omega, so dom dF/dOmega = F(Omega + dom) - F(Omega),
+ * two residuals.  dom = 1 gives the Jacobian's column for Omega as an unknown
+ * (continuation, torque control); dom = -Omega gives F(0) - F(Omega) (the
+ * steady walk's tangent).  r[n] is work and holds F(Omega) on return.
+ * Returns 0, or 1 as whirl_rod_residual. */
+int whirl_rod_rate_column(whirl_rod *rod, double omega, double dom, const double *y,
+                          const double *yp, double *r, double *out);
+
 /* The Jacobian dF/dy + cj dF/dydot of whirl_rod_residual, analytic, into a
  * banded matrix with both half-bandwidths >= whirl_rod_bandwidth (LAPACK
  * layout, whirl/band.h; overwritten).  Newton's method uses cj = 0. */

@@ -41,12 +41,11 @@ static int build(cont *c, const double *y, double mu)
 {
   const double om = exp(mu);
   if (whirl_rod_jacobian(c->rod, om, 0, y, c->yp0, c->bd->a) != 0 ||
-      whirl_rod_residual(c->rod, om + 1, y, c->yp0, c->r1) != 0 ||
-      whirl_rod_residual(c->rod, om, y, c->yp0, c->r) != 0) {
+      whirl_rod_rate_column(c->rod, om, 1, y, c->yp0, c->r, c->r1) != 0) {
     return WHIRL_ENUMERIC;
   }
   for (int i = 0; i < c->n; i++) {
-    c->bd->c[i] = om * (c->r1[i] - c->r[i]);
+    c->bd->c[i] = om * c->r1[i];
   }
   return WHIRL_OK;
 }

@@ -145,15 +145,9 @@ static int pencil_build(pencil *p, whirl_rod *rod, int torque, double omega, con
     }
   }
   if (torque) {
-    /* R is affine in Omega: R_Omega = R(Omega + 1) - R(Omega) */
-    double *r0 = p->gm;
-    if (whirl_rod_residual(rod, omega + 1, y, yp, p->c) != 0 ||
-        whirl_rod_residual(rod, omega, y, yp, r0) != 0) {
+    if (whirl_rod_rate_column(rod, omega, 1, y, yp, p->gm, p->c) != 0) { /* p->gm: work */
       st = whirl_error_set(WHIRL_ENUMERIC, "stability: the residual at Sp = %g failed", omega);
       goto done;
-    }
-    for (int i = 0; i < n; i++) {
-      p->c[i] -= r0[i];
     }
     whirl_rod_axial_torque(rod, omega, y, yp, p->d, p->gm, &p->e);
     for (int i = 0; i < n; i++) {

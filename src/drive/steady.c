@@ -95,12 +95,8 @@ static void tangent(whirl_steady *st, double omega)
 {
   double *r0 = st->trial;
   st->tan_ok = 0;
-  if (whirl_rod_residual(st->rod, omega, st->y, st->yp, st->tan) != 0 ||
-      whirl_rod_residual(st->rod, 0, st->y, st->yp, r0) != 0) {
+  if (whirl_rod_rate_column(st->rod, omega, -omega, st->y, st->yp, r0, st->tan) != 0) {
     return;
-  }
-  for (int i = 0; i < st->n; i++) {
-    st->tan[i] = r0[i] - st->tan[i];
   }
   st->tan_ok = whirl_band_solve(whirl_newton_jacobian(st->nw), st->tan) == WHIRL_OK;
 }

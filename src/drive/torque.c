@@ -16,7 +16,7 @@ typedef struct {
   whirl_rod *rod;
   whirl_bordered *bd;
   int n;
-  double *y0, *yp, *r, *r1, *gyp, *dz;
+  double *y0, *yp, *r, *gyp, *dz;
 } torq;
 
 static void torq_free(torq *w)
@@ -25,7 +25,6 @@ static void torq_free(torq *w)
   free(w->y0);
   free(w->yp);
   free(w->r);
-  free(w->r1);
   free(w->gyp);
   free(w->dz);
 }
@@ -34,14 +33,13 @@ static void torq_free(torq *w)
 static int torq_alloc(torq *w, whirl_rod *rod)
 {
   const int n = whirl_rod_size(rod), bw = whirl_rod_bandwidth(rod);
-  *w = (torq){rod, whirl_bordered_alloc(n, bw, bw), n, NULL, NULL, NULL, NULL, NULL, NULL};
+  *w = (torq){rod, whirl_bordered_alloc(n, bw, bw), n, NULL, NULL, NULL, NULL, NULL};
   w->y0 = malloc((size_t)n * sizeof *w->y0);
   w->yp = malloc((size_t)n * sizeof *w->yp);
   w->r = malloc((size_t)n * sizeof *w->r);
-  w->r1 = malloc((size_t)n * sizeof *w->r1);
   w->gyp = malloc((size_t)n * sizeof *w->gyp);
   w->dz = malloc(((size_t)n + 1) * sizeof *w->dz);
-  if (!w->bd || !w->y0 || !w->yp || !w->r || !w->r1 || !w->gyp || !w->dz) {
+  if (!w->bd || !w->y0 || !w->yp || !w->r || !w->gyp || !w->dz) {
     return whirl_error_set(WHIRL_ENOMEM, "torque run: no memory");
   }
   return WHIRL_OK;
@@ -55,15 +53,13 @@ static int step_system(torq *w, const double *y, double omega, double h, double 
   for (int i = 0; i < n; i++) {
     w->yp[i] = (y[i] - w->y0[i]) / h;
   }
-  if (whirl_rod_residual(w->rod, omega, y, w->yp, w->r) != 0 ||
-      whirl_rod_residual(w->rod, omega + 1, y, w->yp, w->r1) != 0 ||
+  if (whirl_rod_rate_column(w->rod, omega, 1, y, w->yp, w->r, w->bd->c) != 0 ||
       whirl_rod_jacobian(w->rod, omega, 1 / h, y, w->yp, w->bd->a) != 0) {
     return WHIRL_ENUMERIC;
   }
   double dom;
   const double tz = whirl_rod_axial_torque(w->rod, omega, y, w->yp, w->bd->d, w->gyp, &dom);
   for (int i = 0; i < n; i++) {
-    w->bd->c[i] = w->r1[i] - w->r[i]; /* R is affine in omega */
     w->bd->d[i] += w->gyp[i] / h;
   }
   w->bd->e = dom;
@@ -208,7 +204,7 @@ typedef struct {
   whirl_rod *rod;
   const whirl_dyn_config *c;
   int n;
-  double *r1, *gyp; /* n each: the residual at Omega + 1, dTz/dydot */
+  double *r1, *gyp; /* n each: work for the rate column, dTz/dydot */
 } tdae;
 
 static int tdae_res(void *ctx, double t, const double *y, const double *yp, double *r)
@@ -234,15 +230,13 @@ static int tdae_jac(void *ctx, double t, double cj, const double *y, const doubl
   const double om = y[n + 1];
   (void)t;
   if (whirl_rod_jacobian(d->rod, om, cj, y, yp, jac->a) != 0 ||
-      whirl_rod_residual(d->rod, om + 1, y, yp, d->r1) != 0 ||
-      whirl_rod_residual(d->rod, om, y, yp, jac->c) != 0) {
+      whirl_rod_rate_column(d->rod, om, 1, y, yp, d->r1, jac->c) != 0) {
     return 1;
   }
   *whirl_band_at(jac->a, n, n) = cj;
   double dom;
   whirl_rod_axial_torque(d->rod, om, y, yp, jac->d, d->gyp, &dom);
   for (int i = 0; i < n; i++) {
-    jac->c[i] = d->r1[i] - jac->c[i]; /* R is affine in Omega */
     jac->d[i] += cj * d->gyp[i];
   }
   jac->c[n] = -1;

@@ -191,6 +191,19 @@ int whirl_rod_residual(whirl_rod *rod, double omega, const double *y, const doub
   return finite_all(res, whirl_rod_size(rod)) ? 0 : 1;
 }
 
+int whirl_rod_rate_column(whirl_rod *rod, double omega, double dom, const double *y,
+                          const double *yp, double *r, double *out)
+{
+  if (whirl_rod_residual(rod, omega + dom, y, yp, out) != 0 ||
+      whirl_rod_residual(rod, omega, y, yp, r) != 0) {
+    return 1;
+  }
+  for (int i = 0; i < whirl_rod_size(rod); i++) {
+    out[i] -= r[i]; /* no truncation error: F is affine in Omega */
+  }
+  return 0;
+}
+
 int whirl_rod_rate_residual(whirl_rod *rod, double omega, const double *y, const double *z,
                             double *res)
 {
