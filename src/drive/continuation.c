@@ -12,6 +12,7 @@
 #include "whirl/error.h"
 #include "whirl/stability.h"
 #include "whirl/steady.h"
+#include "whirl/vec.h"
 
 typedef struct {
   whirl_rod *rod;
@@ -26,15 +27,6 @@ typedef struct {
 #define CONT_FTOL 1e-10
 #define CONT_YTOL 1e-10
 #define CONT_MAXIT 12
-
-static double norm_inf(const double *v, int n)
-{
-  double m = 0;
-  for (int i = 0; i < n; i++) {
-    m = fmax(m, fabs(v[i]));
-  }
-  return m;
-}
 
 /* R_y and R_mu = Omega dR/dOmega (R is affine in Omega) at (y, mu). */
 static int build(cont *c, const double *y, double mu)
@@ -72,7 +64,7 @@ static int corrector(cont *c, const double *y0, double mu0, const double *ty, do
     }
     c->bd->e = tmu;
     c->dz[n] = -arc;
-    const double fres = norm_inf(c->r, n);
+    const double fres = whirl_vec_norm_inf(c->r, n);
     if (whirl_bordered_factor(c->bd) != WHIRL_OK) {
       return -1;
     }
@@ -81,11 +73,12 @@ static int corrector(cont *c, const double *y0, double mu0, const double *ty, do
       c->yn[i] += c->dz[i];
     }
     *mun += c->dz[n];
-    const double step = norm_inf(c->dz, n + 1);
+    const double step = whirl_vec_norm_inf(c->dz, n + 1);
     if (!isfinite(step)) {
       return -1;
     }
-    if (step <= CONT_YTOL * (1 + norm_inf(c->yn, n)) || (fres <= CONT_FTOL && step < 1e-8)) {
+    if (step <= CONT_YTOL * (1 + whirl_vec_norm_inf(c->yn, n)) ||
+        (fres <= CONT_FTOL && step < 1e-8)) {
       return it;
     }
   }

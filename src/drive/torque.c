@@ -11,6 +11,7 @@
 #include "whirl/bordered.h"
 #include "whirl/dae.h"
 #include "whirl/error.h"
+#include "whirl/vec.h"
 
 typedef struct {
   whirl_rod *rod;
@@ -67,15 +68,6 @@ static int step_system(torq *w, const double *y, double omega, double h, double 
   return WHIRL_OK;
 }
 
-static double norm_inf(const double *v, int n)
-{
-  double m = 0;
-  for (int i = 0; i < n; i++) {
-    m = fmax(m, fabs(v[i]));
-  }
-  return m;
-}
-
 /* Newton for one step from w->y0; 0 on success. */
 static int one_step(torq *w, double *y, double *omega, double h, double tapp)
 {
@@ -95,11 +87,11 @@ static int one_step(torq *w, double *y, double *omega, double h, double tapp)
       y[i] += w->dz[i];
     }
     *omega += w->dz[n];
-    const double step = norm_inf(w->dz, n + 1);
+    const double step = whirl_vec_norm_inf(w->dz, n + 1);
     if (!isfinite(step)) {
       return -1;
     }
-    if (step <= 1e-10 * (1 + norm_inf(y, n) + fabs(*omega))) {
+    if (step <= 1e-10 * (1 + whirl_vec_norm_inf(y, n) + fabs(*omega))) {
       return 0;
     }
   }

@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "whirl/error.h"
+#include "whirl/vec.h"
 
 /* Convergence at the rounding floor.  F evaluated at a representable y
  * cannot be smaller than what moving each unknown by its rounding unit does:
@@ -66,15 +67,6 @@ void whirl_newton_free(whirl_newton *nw)
 }
 
 whirl_band *whirl_newton_jacobian(whirl_newton *nw) { return nw->jac; }
-
-static double norm_inf(const double *v, int n)
-{
-  double m = 0;
-  for (int i = 0; i < n; i++) {
-    m = fmax(m, fabs(v[i]));
-  }
-  return m;
-}
 
 /* Weights w_i = 1/floor_i, floor_i = eps sum_j |J_ij| |y_j| (J not yet
  * factored); returns omega = max_i |r_i| w_i. */
@@ -140,7 +132,7 @@ int whirl_newton_solve(whirl_newton *nw, whirl_resfn f, whirl_jacfn jacobian, vo
   if (st != 0) {
     WHIRL_FAIL(WHIRL_ENUMERIC, "Newton: residual not finite at the initial guess");
   }
-  double fn = norm_inf(nw->r, n);
+  double fn = whirl_vec_norm_inf(nw->r, n);
   while (fn > ftol) {
     if (s.iterations >= maxit) {
       if (stats) {
@@ -175,13 +167,13 @@ int whirl_newton_solve(whirl_newton *nw, whirl_resfn f, whirl_jacfn jacobian, vo
       nw->dy[i] = -nw->r[i];
     }
     whirl_band_solve(nw->jac, nw->dy);
-    const double full = norm_inf(nw->dy, n);
-    if (full <= ytol * (1 + norm_inf(y, n))) { /* the step is below the tolerance */
+    const double full = whirl_vec_norm_inf(nw->dy, n);
+    if (full <= ytol * (1 + whirl_vec_norm_inf(y, n))) { /* the step is below the tolerance */
       for (int i = 0; i < n; i++) {
         y[i] += nw->dy[i];
       }
       s.iterations++;
-      fn = f(ctx, y, nw->r) == 0 ? norm_inf(nw->r, n) : HUGE_VAL;
+      fn = f(ctx, y, nw->r) == 0 ? whirl_vec_norm_inf(nw->r, n) : HUGE_VAL;
       s.residual_evals++;
       break;
     }
@@ -202,7 +194,7 @@ int whirl_newton_solve(whirl_newton *nw, whirl_resfn f, whirl_jacfn jacobian, vo
       }
       const double ft2 = norm2sq(nw->rt, n), wt2 = wnorm2sq(nw->rt, nw->w, n);
       accepted = ft2 <= (1 - 1e-4 * alpha) * f2 ||
-                 (wt2 <= (1 - 1e-4 * alpha) * w2 && norm_inf(nw->rt, n) <= 2 * fn) ||
+                 (wt2 <= (1 - 1e-4 * alpha) * w2 && whirl_vec_norm_inf(nw->rt, n) <= 2 * fn) ||
                  wnorm_inf(nw->rt, nw->w, n) <= CONVERGED_OMEGA;
     }
     s.iterations++;
@@ -217,7 +209,7 @@ int whirl_newton_solve(whirl_newton *nw, whirl_resfn f, whirl_jacfn jacobian, vo
     }
     memcpy(y, nw->yt, (size_t)n * sizeof *y);
     memcpy(nw->r, nw->rt, (size_t)n * sizeof *nw->r);
-    fn = norm_inf(nw->r, n);
+    fn = whirl_vec_norm_inf(nw->r, n);
   }
   if (stats) {
     *stats = s;
