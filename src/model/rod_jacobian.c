@@ -268,24 +268,20 @@ static void proj2(const double *ta, double la, const double *m, const double *tb
   }
 }
 
-/* Vertex i's twist energy k m^2/2: Hessian k (grad m grad m^T + m Hess m)
- * over the local unknowns (x_{i-1}, x_i, x_{i+1}, theta_{i-1}, theta_i). */
-static void jac_twist_vertex(whirl_rod *rod, int i, whirl_band *jac)
+/* The reference twist ref(a, b) = -2 atan2(Y, X) of whirl_rod_ref_twist in
+ * z = (a, b) (unit vectors, not yet projected): its gradients ga, gb and its
+ * Hessian h (6 x 6, z-major). */
+static void ref_twist_hessian(const double *p, const double *a, const double *b, double *ga,
+                              double *gb, double *h)
 {
-  const double *p = rod->pole, *eb = E(rod, i), lb = sqrt(dot3(eb, eb));
-  const double *ea = i > 0 ? E(rod, i - 1) : NULL, la = ea ? sqrt(dot3(ea, ea)) : 1;
-  double a[3], b[3], bxp[3], pxa[3], axb[3], ga[3], gb[3];
-  for (int d = 0; d < 3; d++) {
-    b[d] = eb[d] / lb;
-    a[d] = ea ? ea[d] / la : rod->t0[d];
-  }
+  double bxp[3], pxa[3], axb[3];
   cross3(b, p, bxp);
   cross3(p, a, pxa);
   cross3(a, b, axb);
   const double Y = dot3(p, axb), X = 1 + dot3(p, a) + dot3(a, b) + dot3(b, p);
   const double r2 = X * X + Y * Y;
   /* z = (a, b): Y_z, X_z; ref = -2 phi, phi = atan2(Y, X) */
-  double yz[6], xz[6], g[6], h[36];
+  double yz[6], xz[6], g[6];
   for (int d = 0; d < 3; d++) {
     yz[d] = bxp[d];
     yz[d + 3] = pxa[d];
@@ -315,54 +311,83 @@ static void jac_twist_vertex(whirl_rod *rod, int i, whirl_band *jac)
     ga[k] = -2 * g[k];
     gb[k] = -2 * g[k + 3];
   }
-  /* to the edges: gradients J g, Hessian blocks J H J + S */
-  double gea[3], geb[3], haa[9], hab[9], hba[9], hbb[9], blk[9];
-  through_unit(eb, gb, geb);
+}
+
+/* The reference twist's derivatives carried from the unit tangents (a, b)
+ * to the edges (ea, eb; ea = NULL at the clamp, where a = t_0 is fixed). */
+typedef struct {
+  double gea[3], geb[3];                 /* gradients J g */
+  double haa[9], hab[9], hba[9], hbb[9]; /* Hessian blocks J H J + S */
+} twist_edges;
+
+static void twist_to_edges(const double *ea, const double *a, double la, const double *eb,
+                           const double *b, double lb, const double *ga, const double *gb,
+                           const double *h, twist_edges *te)
+{
+  double blk[9];
+  through_unit(eb, gb, te->geb);
   if (ea) {
-    through_unit(ea, ga, gea);
+    through_unit(ea, ga, te->gea);
   } else {
-    gea[0] = gea[1] = gea[2] = 0;
+    te->gea[0] = te->gea[1] = te->gea[2] = 0;
   }
   for (int p2 = 0; p2 < 3; p2++) {
     for (int q = 0; q < 3; q++) {
       blk[3 * p2 + q] = h[6 * (p2 + 3) + q + 3];
     }
   }
-  proj2(b, lb, blk, b, lb, hbb);
-  add_unit_curv(gb, b, lb, hbb);
+  proj2(b, lb, blk, b, lb, te->hbb);
+  add_unit_curv(gb, b, lb, te->hbb);
   if (ea) {
     for (int p2 = 0; p2 < 3; p2++) {
       for (int q = 0; q < 3; q++) {
         blk[3 * p2 + q] = h[6 * p2 + q];
       }
     }
-    proj2(a, la, blk, a, la, haa);
-    add_unit_curv(ga, a, la, haa);
+    proj2(a, la, blk, a, la, te->haa);
+    add_unit_curv(ga, a, la, te->haa);
     for (int p2 = 0; p2 < 3; p2++) {
       for (int q = 0; q < 3; q++) {
         blk[3 * p2 + q] = h[6 * p2 + q + 3];
       }
     }
-    proj2(a, la, blk, b, lb, hab);
+    proj2(a, la, blk, b, lb, te->hab);
     for (int p2 = 0; p2 < 3; p2++) {
       for (int q = 0; q < 3; q++) {
-        hba[3 * q + p2] = hab[3 * p2 + q];
+        te->hba[3 * q + p2] = te->hab[3 * p2 + q];
       }
     }
   } else {
-    memset(haa, 0, sizeof haa);
-    memset(hab, 0, sizeof hab);
-    memset(hba, 0, sizeof hba);
+    memset(te->haa, 0, sizeof te->haa);
+    memset(te->hab, 0, sizeof te->hab);
+    memset(te->hba, 0, sizeof te->hba);
   }
+}
+
+/* Vertex i's twist energy k m^2/2: Hessian k (grad m grad m^T + m Hess m)
+ * over the local unknowns (x_{i-1}, x_i, x_{i+1}, theta_{i-1}, theta_i). */
+static void jac_twist_vertex(whirl_rod *rod, int i, whirl_band *jac)
+{
+  const double *p = rod->pole, *eb = E(rod, i), lb = sqrt(dot3(eb, eb));
+  const double *ea = i > 0 ? E(rod, i - 1) : NULL, la = ea ? sqrt(dot3(ea, ea)) : 1;
+  double a[3], b[3], ga[3], gb[3], h[36];
+  for (int d = 0; d < 3; d++) {
+    b[d] = eb[d] / lb;
+    a[d] = ea ? ea[d] / la : rod->t0[d];
+  }
+  ref_twist_hessian(p, a, b, ga, gb, h);
+  twist_edges te;
+  twist_to_edges(ea, a, la, eb, b, lb, ga, gb, h, &te);
   /* local unknowns: x_{i-1}, x_i, x_{i+1} (9), theta_{i-1}, theta_i (2) */
-  const double m = rod->th[i] - (i > 0 ? rod->th[i - 1] : 0) + whirl_rod_ref_twist(p, a, b, ga, gb);
+  const double m =
+      rod->th[i] - (i > 0 ? rod->th[i - 1] : 0) + whirl_rod_ref_twist(p, a, b, ga, gb);
   const double k = rod->p.twist_stiffness / twist_cell(rod, i);
   const double pe[3] = {-1, 1, 0}, pf[3] = {0, -1, 1};
   double gm[11], hm[121];
   int idx[11];
   for (int u = 0; u < 3; u++) {
     for (int d = 0; d < 3; d++) {
-      gm[3 * u + d] = pe[u] * gea[d] + pf[u] * geb[d];
+      gm[3 * u + d] = pe[u] * te.gea[d] + pf[u] * te.geb[d];
       idx[3 * u + d] = col_x(rod, i - 1 + u, d);
     }
   }
@@ -375,8 +400,8 @@ static void jac_twist_vertex(whirl_rod *rod, int i, whirl_band *jac)
       double hh = 0;
       if (r < 9 && c < 9) {
         const int u = r / 3, w = c / 3, p2 = r % 3, q = c % 3;
-        hh = pe[u] * pe[w] * haa[3 * p2 + q] + pe[u] * pf[w] * hab[3 * p2 + q] +
-             pf[u] * pe[w] * hba[3 * p2 + q] + pf[u] * pf[w] * hbb[3 * p2 + q];
+        hh = pe[u] * pe[w] * te.haa[3 * p2 + q] + pe[u] * pf[w] * te.hab[3 * p2 + q] +
+             pf[u] * pe[w] * te.hba[3 * p2 + q] + pf[u] * pf[w] * te.hbb[3 * p2 + q];
       }
       hm[11 * r + c] = k * (gm[r] * gm[c] + m * hh);
     }
