@@ -8,6 +8,10 @@
 #ifndef WHIRL_PARAMS_H
 #define WHIRL_PARAMS_H
 
+/* Poisson's ratio of the seed's filament (an incompressible elastomer): the
+ * default of whirl_params_default and the nu of the dimensionless problem. */
+#define WHIRL_POISSON_DEFAULT 0.5
+
 typedef struct {
   /* given */
   double length;       /* L [m] */
@@ -47,5 +51,27 @@ int whirl_params_derive(whirl_params *p);
 /* eta_par/eta_perp of slender-body drag for slenderness L/a (docs/conventions.md):
  * (ln(L/a) + 1/2) / (2 (ln(L/a) - 1/2)); NaN if L/a <= e^(1/2). */
 double whirl_drag_ratio_slender(double l_over_a);
+
+/* The rod's dimensionless twist parameters (whirl/rod.h) from the slenderness
+ * L/a and Poisson's ratio nu, as whirl_params_derive has them in SI: the twist
+ * stiffness C/kappa = 1/(1 + nu), and the spin drag zeta_r/(eta_perp L^2) =
+ * (a/L)^2 (ln(L/a) + 1/2) (zeta_r = 4 pi eta a^2, eta_perp = 4 pi eta /
+ * (ln(L/a) + 1/2)). */
+void whirl_params_rod_twist(double l_over_a, double poisson, double *twist_stiffness,
+                            double *zeta);
+
+/* The rules of the dimensionless problem, one home for the commands' options
+ * (src/cli/problem.c) and the bindings (whirl_api_check).  Each returns NULL
+ * if the value is allowed, else why not, written into why[WHIRL_PARAMS_WHY]
+ * (the value first: the caller puts its own name of the quantity before it).
+ *   psi_deg in [0, 90);  the eccentricity E >= 0 and finite;  L/a finite and
+ *   > e^(1/2) (slender-body drag);  psi = 0 and E = 0 not both;  the rod's
+ *   segments 2 <= N <= 100000. */
+enum { WHIRL_PARAMS_WHY = 128 };
+const char *whirl_params_check_psi(double psi_deg, char *why);
+const char *whirl_params_check_eccentricity(double ecc, char *why);
+const char *whirl_params_check_slenderness(double l_over_a, char *why);
+const char *whirl_params_check_deforms(double psi_deg, double ecc, char *why);
+const char *whirl_params_check_segments(int segments, char *why);
 
 #endif

@@ -26,27 +26,27 @@ void cli_problem_init(cli_problem *pb, cli_opt opts[CLI_PROBLEM_NOPTS], const ch
 
 int cli_problem_check(const cli_spec *spec, cli_problem *pb)
 {
-  if (!(pb->psi_deg >= 0 && pb->psi_deg < 90)) {
-    return cli_bad(spec, "--psi", "%g deg is outside [0, 90)", pb->psi_deg);
+  char why[WHIRL_PARAMS_WHY]; /* the rules are whirl/params.h's, shared with whirl/api.h */
+  if (whirl_params_check_psi(pb->psi_deg, why)) {
+    return cli_bad(spec, "--psi", "%s", why);
   }
-  if (!(pb->eccentricity >= 0)) {
-    return cli_bad(spec, "--eccentricity", "%g must be >= 0", pb->eccentricity);
+  if (whirl_params_check_eccentricity(pb->eccentricity, why)) { /* finite by the parser */
+    return cli_bad(spec, "--eccentricity", "%s", why);
   }
   pb->psi = pb->psi_deg * M_PI / 180;
-  if (cli_find(spec, "--drag-ratio")->given) {
+  if (cli_find(spec, "--drag-ratio")->given) { /* a flag here, where whirl/api.h has 0 */
     if (!(pb->drag_ratio > 0)) {
       return cli_bad(spec, "--drag-ratio", "%g must be > 0", pb->drag_ratio);
     }
     pb->ratio = pb->drag_ratio;
   } else {
-    pb->ratio = whirl_drag_ratio_slender(pb->slenderness);
-    if (!(pb->ratio > 0)) {
-      return cli_bad(spec, "--slenderness", "%g: slender-body drag needs L/a > e^(1/2) = 1.6487",
-                     pb->slenderness);
+    if (whirl_params_check_slenderness(pb->slenderness, why)) {
+      return cli_bad(spec, "--slenderness", "%s", why);
     }
+    pb->ratio = whirl_drag_ratio_slender(pb->slenderness);
   }
-  if (pb->psi == 0 && pb->eccentricity == 0) {
-    return cli_bad(spec, "--psi", "psi = 0 and E = 0: the filament does not deform; give one");
+  if (whirl_params_check_deforms(pb->psi_deg, pb->eccentricity, why)) {
+    return cli_bad(spec, "--psi", "%s", why);
   }
   return 0;
 }
@@ -54,11 +54,11 @@ int cli_problem_check(const cli_spec *spec, cli_problem *pb)
 int cli_problem_rod(const cli_spec *spec, const cli_problem *pb, int segments, int twist,
                     whirl_rod_params *rp)
 {
-  if (segments < 2 || segments > 100000) {
-    return cli_bad(spec, "--segments", "%d: need 2 <= N <= 100000", segments);
+  char why[WHIRL_PARAMS_WHY];
+  if (whirl_params_check_segments(segments, why)) {
+    return cli_bad(spec, "--segments", "%s", why);
   }
-  const double g = log(pb->slenderness);
-  *rp = (whirl_rod_params){segments,         twist, pb->ratio, pb->psi, pb->eccentricity,
-                           2.0 / 3.0, (g + 0.5) / (pb->slenderness * pb->slenderness)};
+  *rp = (whirl_rod_params){segments, twist, pb->ratio, pb->psi, pb->eccentricity, 0, 0};
+  whirl_params_rod_twist(pb->slenderness, WHIRL_POISSON_DEFAULT, &rp->twist_stiffness, &rp->zeta);
   return 0;
 }

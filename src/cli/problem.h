@@ -23,9 +23,8 @@ void cli_problem_init(cli_problem *pb, cli_opt opts[CLI_PROBLEM_NOPTS], const ch
 int cli_problem_check(const cli_spec *spec, cli_problem *pb);
 
 /* The rod of the problem with N segments: checks 2 <= N <= 100000 (prints
- * the error and returns 2 if not), fills *rp: twist stiffness C = kappa/(1 +
- * nu) with nu = 1/2, and the spin drag of docs/conventions.md, zeta_r/(eta_perp L^2) =
- * (a/L)^2 (ln(L/a) + 1/2), from --slenderness. */
+ * the error and returns 2 if not), fills *rp, its twist parameters from
+ * --slenderness and nu = 1/2 by whirl_params_rod_twist (whirl/params.h). */
 int cli_problem_rod(const cli_spec *spec, const cli_problem *pb, int segments, int twist,
                     whirl_rod_params *rp);
 

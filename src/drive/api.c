@@ -41,26 +41,24 @@ int whirl_api_check(const whirl_api_problem *pb)
   if (pb == NULL) {
     WHIRL_FAIL(WHIRL_EINVAL, "problem: NULL");
   }
-  if (!(pb->psi_deg >= 0 && pb->psi_deg < 90)) {
-    WHIRL_FAIL(WHIRL_EINVAL, "psi: %g deg is outside [0, 90)", pb->psi_deg);
+  char why[WHIRL_PARAMS_WHY]; /* the rules are whirl/params.h's, shared with the commands */
+  if (whirl_params_check_psi(pb->psi_deg, why)) {
+    WHIRL_FAIL(WHIRL_EINVAL, "psi: %s", why);
   }
-  if (!(pb->eccentricity >= 0)) {
-    WHIRL_FAIL(WHIRL_EINVAL, "eccentricity: %g must be >= 0", pb->eccentricity);
+  if (whirl_params_check_eccentricity(pb->eccentricity, why)) {
+    WHIRL_FAIL(WHIRL_EINVAL, "eccentricity: %s", why);
   }
-  if (!isfinite(pb->eccentricity)) {
-    WHIRL_FAIL(WHIRL_EINVAL, "eccentricity: %g must be finite", pb->eccentricity);
-  }
+  /* 0 asks for the slender-body drag here, where the commands have a flag */
   if (pb->drag_ratio != 0) {
     if (!(pb->drag_ratio > 0 && isfinite(pb->drag_ratio))) {
       WHIRL_FAIL(WHIRL_EINVAL, "drag_ratio: %g must be finite and > 0", pb->drag_ratio);
     }
   }
-  if (!(whirl_drag_ratio_slender(pb->slenderness) > 0) || !isfinite(pb->slenderness)) {
-    WHIRL_FAIL(WHIRL_EINVAL, "slenderness: %g: slender-body drag needs L/a > e^(1/2) = 1.6487",
-               pb->slenderness);
+  if (whirl_params_check_slenderness(pb->slenderness, why)) {
+    WHIRL_FAIL(WHIRL_EINVAL, "slenderness: %s", why);
   }
-  if (pb->psi_deg == 0 && pb->eccentricity == 0) {
-    WHIRL_FAIL(WHIRL_EINVAL, "psi: psi = 0 and E = 0: the filament does not deform; give one");
+  if (whirl_params_check_deforms(pb->psi_deg, pb->eccentricity, why)) {
+    WHIRL_FAIL(WHIRL_EINVAL, "psi: %s", why);
   }
   return WHIRL_OK;
 }
@@ -98,19 +96,20 @@ static void put_row(double *row, const whirl_observables *o)
   row[5] = o->dtheta;
 }
 
-/* The rod of the problem (cli_problem_rod): twist stiffness kappa/(1 + nu),
- * nu = 1/2, spin drag (a/L)^2 (ln(L/a) + 1/2). */
+/* The rod of the problem (cli_problem_rod): its twist parameters from L/a
+ * and nu = 1/2 by whirl_params_rod_twist. */
 static int rod_of(const whirl_api_problem *pb, whirl_rod_params *rp)
 {
-  if (pb->segments < 2 || pb->segments > 100000) {
-    WHIRL_FAIL(WHIRL_EINVAL, "segments: %d: need 2 <= N <= 100000", pb->segments);
+  char why[WHIRL_PARAMS_WHY];
+  if (whirl_params_check_segments(pb->segments, why)) {
+    WHIRL_FAIL(WHIRL_EINVAL, "segments: %s", why);
   }
   if (pb->twist != 0 && pb->twist != 1) {
     WHIRL_FAIL(WHIRL_EINVAL, "twist: %d: 0 or 1", pb->twist);
   }
-  const double g = log(pb->slenderness);
   *rp = (whirl_rod_params){pb->segments, pb->twist, ratio_of(pb), psi_rad(pb), pb->eccentricity,
-                           2.0 / 3.0,    (g + 0.5) / (pb->slenderness * pb->slenderness)};
+                           0, 0};
+  whirl_params_rod_twist(pb->slenderness, WHIRL_POISSON_DEFAULT, &rp->twist_stiffness, &rp->zeta);
   return WHIRL_OK;
 }
 

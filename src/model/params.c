@@ -2,6 +2,7 @@
 #include "whirl/params.h"
 
 #include <math.h>
+#include <stdio.h>
 
 #include "whirl/error.h"
 
@@ -11,7 +12,7 @@ void whirl_params_default(whirl_params *p)
   p->length = 0.05;
   p->radius = 435e-6;
   p->young = 0.7e6;
-  p->poisson = 0.5;
+  p->poisson = WHIRL_POISSON_DEFAULT;
   p->viscosity = 1.0;
   p->psi = 15.0 * M_PI / 180.0;
   p->eccentricity = 0.0;
@@ -25,6 +26,64 @@ double whirl_drag_ratio_slender(double l_over_a)
     return (double)NAN;
   }
   return (g + 0.5) / (2.0 * (g - 0.5));
+}
+
+void whirl_params_rod_twist(double l_over_a, double poisson, double *twist_stiffness,
+                            double *zeta)
+{
+  const double g = log(l_over_a);
+  *twist_stiffness = 1.0 / (1.0 + poisson);
+  *zeta = (g + 0.5) / (l_over_a * l_over_a);
+}
+
+const char *whirl_params_check_psi(double psi_deg, char *why)
+{
+  if (!(psi_deg >= 0 && psi_deg < 90)) {
+    snprintf(why, WHIRL_PARAMS_WHY, "%g deg is outside [0, 90)", psi_deg);
+    return why;
+  }
+  return NULL;
+}
+
+const char *whirl_params_check_eccentricity(double ecc, char *why)
+{
+  if (!(ecc >= 0)) {
+    snprintf(why, WHIRL_PARAMS_WHY, "%g must be >= 0", ecc);
+    return why;
+  }
+  if (!isfinite(ecc)) {
+    snprintf(why, WHIRL_PARAMS_WHY, "%g must be finite", ecc);
+    return why;
+  }
+  return NULL;
+}
+
+const char *whirl_params_check_slenderness(double l_over_a, char *why)
+{
+  if (!(whirl_drag_ratio_slender(l_over_a) > 0) || !isfinite(l_over_a)) {
+    snprintf(why, WHIRL_PARAMS_WHY, "%g: slender-body drag needs L/a > e^(1/2) = 1.6487",
+             l_over_a);
+    return why;
+  }
+  return NULL;
+}
+
+const char *whirl_params_check_deforms(double psi_deg, double ecc, char *why)
+{
+  if (psi_deg == 0 && ecc == 0) {
+    snprintf(why, WHIRL_PARAMS_WHY, "psi = 0 and E = 0: the filament does not deform; give one");
+    return why;
+  }
+  return NULL;
+}
+
+const char *whirl_params_check_segments(int segments, char *why)
+{
+  if (segments < 2 || segments > 100000) {
+    snprintf(why, WHIRL_PARAMS_WHY, "%d: need 2 <= N <= 100000", segments);
+    return why;
+  }
+  return NULL;
 }
 
 static int positive(double v, const char *what)
