@@ -1,6 +1,7 @@
-/* test_h5.c: whirl's HDF5 writer and readers (src/io/h5.c): bit-exact round
- * trips, attributes of every kind, the temporary-name protocol, every error
- * path, and no HDF5 identifier left open. */
+/* test_h5.c: whirl's HDF5 writer and readers (src/io/h5_file.c,
+ * src/io/h5_data.c): bit-exact round trips, attributes of every kind, the
+ * temporary-name protocol, every error path, and no HDF5 identifier left
+ * open. */
 #include "check.h"
 
 #include "whirl/error.h"

@@ -1,21 +1,16 @@
-/* h5.c: whirl's HDF5 output files (include/whirl/h5.h, docs/output.md).
- *
- * Writing goes to "PATH.tmp.PID", created exclusively, and only
- * whirl_h5_commit() renames it to PATH.  Every HDF5 call is checked; a
- * failure records WHIRL_EIO with a message "FILE: OBJECT: what: reason",
- * the reason being HDF5's innermost error description.  HDF5's automatic
- * error printing is switched off at every entry point, so nothing prints.
- * Each function closes every identifier it opens, on every path.
+/* h5_data.c: what goes into an HDF5 output file (include/whirl/h5.h,
+ * docs/output.md): datasets (written whole, appended to row by row,
+ * truncated, replaced in place), attributes, groups created on demand from
+ * '/'-separated paths, virtual-dataset views for the XDMF file, and
+ * reading datasets and attributes back.  Every HDF5 call is checked; each
+ * function closes every identifier it opens, on every path.  The file
+ * itself (create, commit, abort, flush, reserve) is in h5_file.c.
  */
-#include "whirl/h5.h"
+#include "h5_impl.h"
 
 #include "whirl/error.h"
 
-#include <hdf5.h>
-
 #include <errno.h>
-#include <fcntl.h>
-#include <stdarg.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -26,102 +21,12 @@
 #define CHUNK_THRESHOLD 65536 /* bytes: larger datasets are chunked + compressed */
 #define CHUNK_MAX 1048576     /* bytes: the largest chunk */
 #define DEFLATE_LEVEL 4
-#define REASON_MAX 256
 #define CHUNK_ELEMENTS 4096   /* doubles in a chunk of an extendable dataset (32 KiB) */
 /* bounds of the file space around an extendable dataset's chunks: an index
  * entry per chunk (a B-tree record, ~40 bytes, and its share of the node)
  * and the dataset's header with its two attributes (~1 KiB) */
 #define CHUNK_INDEX_BYTES 256
 #define DATASET_HEADER_BYTES 4096
-
-struct whirl_h5 {
-  hid_t file;    /* the open temporary file */
-  char *path;    /* final path */
-  char *tmp;     /* temporary path */
-  int published; /* renamed to the final path already (whirl_h5_publish) */
-  int reserve;   /* fd of an unlinked file holding reserved disk space, or -1 */
-  int failed;    /* a write or flush has failed (the reserve is then released) */
-};
-
-static void release_reserve(whirl_h5 *h);
-
-/* ---- errors ------------------------------------------------------------ */
-
-/* HDF5 would print its error stack to stderr on every failure. */
-static int quiet(void)
-{
-  /* no library cleanup at exit: a file whose close failed (a write error
-   * HDF5 could not flush, e.g. a file-size limit) stays a half-closed
-   * identifier that HDF5's exit handler would crash on (exit 139).  Only
-   * effective before the library's first use, harmless after. */
-  static int once = 0;
-  if (!once) {
-    once = 1;
-    (void)H5dont_atexit();
-  }
-  if (H5Eset_auto2(H5E_DEFAULT, NULL, NULL) < 0) {
-    WHIRL_FAIL(WHIRL_EIO, "HDF5: cannot switch off automatic error printing");
-  }
-  return WHIRL_OK;
-}
-
-/* Keep the description of the innermost error (n == 0 walking upward). */
-static herr_t reason_cb(unsigned n, const H5E_error2_t *e, void *data)
-{
-  char *buf = data;
-  if (n == 0 && e->desc != NULL) {
-    snprintf(buf, REASON_MAX, "%s", e->desc);
-  }
-  return 0;
-}
-
-/* HDF5's reason for the last failure, on one line ("" if none); a failed
- * system call (HDF5 reports "..., errno = 28, error message = '...', ...")
- * becomes its strerror text, e.g. "No space left on device". */
-static void reason(char *buf)
-{
-  buf[0] = '\0';
-  if (H5Ewalk2(H5E_DEFAULT, H5E_WALK_UPWARD, reason_cb, buf) < 0) {
-    buf[0] = '\0';
-  }
-  const char *e = strstr(buf, "errno = ");
-  int code = 0;
-  if (e != NULL && sscanf(e, "errno = %d", &code) == 1 && code > 0) {
-    char what[64]; /* "file write failed", without the time, file and buffer details */
-    const char *end = strstr(buf, ": time =");
-    if (end == NULL) {
-      end = strchr(buf, ',');
-    }
-    snprintf(what, sizeof what, "%.*s", end ? (int)(end - buf) : 40, buf);
-    snprintf(buf, REASON_MAX, "%s: %s", what, strerror(code));
-  }
-  for (char *c = buf; *c != '\0'; c++) {
-    if (*c == '\n' || *c == '\r') {
-      *c = ' ';
-    }
-  }
-}
-
-/* Record WHIRL_EIO: "FILE: OBJ: what: reason".  Call it right after the
- * failing HDF5 call, before any other HDF5 call clears the error stack. */
-static int h5_fail(const char *file, const char *obj, const char *fmt, ...)
-    __attribute__((format(printf, 3, 4)));
-
-static int h5_fail(const char *file, const char *obj, const char *fmt, ...)
-{
-  char what[256], why[REASON_MAX + 64];
-  va_list ap;
-  reason(why);
-  va_start(ap, fmt);
-  vsnprintf(what, sizeof what, fmt, ap);
-  va_end(ap);
-  if (why[0] == '\0') {
-    return whirl_error_set(WHIRL_EIO, "%s: %s: %s", file, obj, what);
-  }
-  return whirl_error_set(WHIRL_EIO, "%s: %s: %s: %s", file, obj, what, why);
-}
-
-static int nonempty(const char *s) { return s != NULL && s[0] != '\0'; }
 
 /* ---- objects ----------------------------------------------------------- */
 
@@ -138,7 +43,7 @@ static int prefix_find(hid_t f, const char *fname, const char *path, char *buf, 
   e = H5Lexists(f, buf, H5P_DEFAULT);
   buf[len] = path[len];
   if (e < 0) {
-    return h5_fail(fname, path, "cannot look up %s", buf);
+    return whirl_h5i_fail(fname, path, "cannot look up %s", buf);
   }
   *found = e > 0;
   return WHIRL_OK;
@@ -177,7 +82,7 @@ static int obj_open(hid_t f, const char *fname, const char *path, hid_t *out)
   }
   *out = H5Oopen(f, path, H5P_DEFAULT);
   if (*out < 0) {
-    return h5_fail(fname, path, "cannot open");
+    return whirl_h5i_fail(fname, path, "cannot open");
   }
   return WHIRL_OK;
 }
@@ -187,10 +92,10 @@ static int lcpl_make(const whirl_h5 *h, const char *path, hid_t *out)
 {
   *out = H5Pcreate(H5P_LINK_CREATE);
   if (*out < 0) {
-    return h5_fail(h->path, path, "cannot create a link property list");
+    return whirl_h5i_fail(h->path, path, "cannot create a link property list");
   }
   if (H5Pset_create_intermediate_group(*out, 1) < 0) {
-    int status = h5_fail(h->path, path, "cannot set intermediate group creation");
+    int status = whirl_h5i_fail(h->path, path, "cannot set intermediate group creation");
     (void)H5Pclose(*out);
     return status;
   }
@@ -206,10 +111,10 @@ static int group_create(const whirl_h5 *h, const char *path, hid_t *out)
   }
   *out = H5Gcreate2(h->file, path, lcpl, H5P_DEFAULT, H5P_DEFAULT);
   if (*out < 0) {
-    status = h5_fail(h->path, path, "cannot create group");
+    status = whirl_h5i_fail(h->path, path, "cannot create group");
   }
   if (H5Pclose(lcpl) < 0 && status == WHIRL_OK) {
-    status = h5_fail(h->path, path, "cannot close a property list");
+    status = whirl_h5i_fail(h->path, path, "cannot close a property list");
     (void)H5Gclose(*out);
   }
   return status;
@@ -233,11 +138,11 @@ static int string_type(const char *file, const char *obj, size_t len, hid_t *out
 {
   *out = H5Tcopy(H5T_C_S1);
   if (*out < 0) {
-    return h5_fail(file, obj, "cannot create a string type");
+    return whirl_h5i_fail(file, obj, "cannot create a string type");
   }
   if (H5Tset_size(*out, len + 1) < 0 || H5Tset_strpad(*out, H5T_STR_NULLTERM) < 0 ||
       H5Tset_cset(*out, H5T_CSET_UTF8) < 0) {
-    int status = h5_fail(file, obj, "cannot set up a string type of length %zu", len);
+    int status = whirl_h5i_fail(file, obj, "cannot set up a string type of length %zu", len);
     (void)H5Tclose(*out);
     return status;
   }
@@ -248,10 +153,10 @@ static int attr_remove(const whirl_h5 *h, const char *obj, hid_t o, const char *
 {
   htri_t e = H5Aexists(o, name);
   if (e < 0) {
-    return h5_fail(h->path, obj, "cannot look up attribute %s", name);
+    return whirl_h5i_fail(h->path, obj, "cannot look up attribute %s", name);
   }
   if (e > 0 && H5Adelete(o, name) < 0) {
-    return h5_fail(h->path, obj, "cannot replace attribute %s", name);
+    return whirl_h5i_fail(h->path, obj, "cannot replace attribute %s", name);
   }
   return WHIRL_OK;
 }
@@ -267,21 +172,21 @@ static int attr_put(const whirl_h5 *h, const char *obj, hid_t o, const char *nam
   }
   space = H5Screate(H5S_SCALAR);
   if (space < 0) {
-    return h5_fail(h->path, obj, "attribute %s: cannot create dataspace", name);
+    return whirl_h5i_fail(h->path, obj, "attribute %s: cannot create dataspace", name);
   }
   a = H5Acreate2(o, name, type, space, H5P_DEFAULT, H5P_DEFAULT);
   if (a < 0) {
-    status = h5_fail(h->path, obj, "cannot create attribute %s", name);
+    status = whirl_h5i_fail(h->path, obj, "cannot create attribute %s", name);
   } else {
     if (H5Awrite(a, type, buf) < 0) {
-      status = h5_fail(h->path, obj, "cannot write attribute %s", name);
+      status = whirl_h5i_fail(h->path, obj, "cannot write attribute %s", name);
     }
     if (H5Aclose(a) < 0 && status == WHIRL_OK) {
-      status = h5_fail(h->path, obj, "cannot close attribute %s", name);
+      status = whirl_h5i_fail(h->path, obj, "cannot close attribute %s", name);
     }
   }
   if (H5Sclose(space) < 0 && status == WHIRL_OK) {
-    status = h5_fail(h->path, obj, "attribute %s: cannot close dataspace", name);
+    status = whirl_h5i_fail(h->path, obj, "attribute %s: cannot close dataspace", name);
   }
   return status;
 }
@@ -296,7 +201,7 @@ static int attr_put_string(const whirl_h5 *h, const char *obj, hid_t o, const ch
   }
   status = attr_put(h, obj, o, name, type, v);
   if (H5Tclose(type) < 0 && status == WHIRL_OK) {
-    status = h5_fail(h->path, obj, "attribute %s: cannot close a string type", name);
+    status = whirl_h5i_fail(h->path, obj, "attribute %s: cannot close a string type", name);
   }
   return status;
 }
@@ -306,7 +211,7 @@ static int attr_args(const whirl_h5 *h, const char *obj, const char *name)
   if (h == NULL || !nonempty(obj) || !nonempty(name)) {
     WHIRL_FAIL(WHIRL_EINVAL, "whirl_h5_attr: NULL handle or empty object or attribute name");
   }
-  return quiet();
+  return whirl_h5i_quiet();
 }
 
 /* Write an attribute on obj (type H5I_INVALID_HID: the string v), creating
@@ -323,21 +228,18 @@ static int attr_on(whirl_h5 *h, const char *obj, const char *name, hid_t type, c
   }
   status = type < 0 ? attr_put_string(h, obj, o, name, v) : attr_put(h, obj, o, name, type, v);
   if (H5Oclose(o) < 0 && status == WHIRL_OK) {
-    status = h5_fail(h->path, obj, "cannot close");
+    status = whirl_h5i_fail(h->path, obj, "cannot close");
   }
   return status;
 }
-
-static int failing(whirl_h5 *h, int status);
-
 int whirl_h5_attr_double(whirl_h5 *h, const char *obj, const char *name, double v)
 {
-  return failing(h, attr_on(h, obj, name, H5T_NATIVE_DOUBLE, &v));
+  return whirl_h5i_failing(h, attr_on(h, obj, name, H5T_NATIVE_DOUBLE, &v));
 }
 
 int whirl_h5_attr_int(whirl_h5 *h, const char *obj, const char *name, long v)
 {
-  return failing(h, attr_on(h, obj, name, H5T_NATIVE_LONG, &v));
+  return whirl_h5i_failing(h, attr_on(h, obj, name, H5T_NATIVE_LONG, &v));
 }
 
 int whirl_h5_attr_string(whirl_h5 *h, const char *obj, const char *name, const char *v)
@@ -346,7 +248,7 @@ int whirl_h5_attr_string(whirl_h5 *h, const char *obj, const char *name, const c
     WHIRL_FAIL(WHIRL_EINVAL, "whirl_h5_attr_string: %s: %s: NULL value",
                obj != NULL ? obj : "(null)", name != NULL ? name : "(null)");
   }
-  return failing(h, attr_on(h, obj, name, H5I_INVALID_HID, v));
+  return whirl_h5i_failing(h, attr_on(h, obj, name, H5I_INVALID_HID, v));
 }
 
 /* ---- datasets (writing) ------------------------------------------------ */
@@ -373,7 +275,7 @@ static int write_args(const whirl_h5 *h, const char *path, int rank, const size_
     *n *= dims[i];
     hd[i] = dims[i];
   }
-  return quiet();
+  return whirl_h5i_quiet();
 }
 
 /* Chunk shape for a large dataset: the whole, with leading dimensions
@@ -400,7 +302,7 @@ static int dcpl_compress(const whirl_h5 *h, const char *path, int rank, const hs
   hsize_t chunk[MAX_RANK];
   htri_t avail = H5Zfilter_avail(H5Z_FILTER_DEFLATE);
   if (avail < 0) {
-    return h5_fail(h->path, path, "cannot query the deflate filter");
+    return whirl_h5i_fail(h->path, path, "cannot query the deflate filter");
   }
   if (avail == 0) {
     return WHIRL_OK;
@@ -408,7 +310,7 @@ static int dcpl_compress(const whirl_h5 *h, const char *path, int rank, const hs
   chunk_shape(rank, hd, chunk);
   if (H5Pset_chunk(dcpl, rank, chunk) < 0 || H5Pset_shuffle(dcpl) < 0 ||
       H5Pset_deflate(dcpl, DEFLATE_LEVEL) < 0) {
-    return h5_fail(h->path, path, "cannot set chunking and compression");
+    return whirl_h5i_fail(h->path, path, "cannot set chunking and compression");
   }
   return WHIRL_OK;
 }
@@ -420,7 +322,7 @@ static int dcpl_make(const whirl_h5 *h, const char *path, int rank, const hsize_
   int status = WHIRL_OK;
   *out = H5Pcreate(H5P_DATASET_CREATE);
   if (*out < 0) {
-    return h5_fail(h->path, path, "cannot create a dataset property list");
+    return whirl_h5i_fail(h->path, path, "cannot create a dataset property list");
   }
   if (rank > 0 && n * sizeof(double) > CHUNK_THRESHOLD) {
     status = dcpl_compress(h, path, rank, hd, *out);
@@ -436,7 +338,7 @@ static int space_make(const whirl_h5 *h, const char *path, int rank, const hsize
 {
   *out = rank == 0 ? H5Screate(H5S_SCALAR) : H5Screate_simple(rank, hd, NULL);
   if (*out < 0) {
-    return h5_fail(h->path, path, "cannot create dataspace");
+    return whirl_h5i_fail(h->path, path, "cannot create dataspace");
   }
   return WHIRL_OK;
 }
@@ -452,10 +354,10 @@ static int dataset_create(const whirl_h5 *h, const char *path, hid_t space, hid_
   }
   *out = H5Dcreate2(h->file, path, H5T_NATIVE_DOUBLE, space, lcpl, dcpl, H5P_DEFAULT);
   if (*out < 0) {
-    status = h5_fail(h->path, path, "cannot create dataset");
+    status = whirl_h5i_fail(h->path, path, "cannot create dataset");
   }
   if (H5Pclose(lcpl) < 0 && status == WHIRL_OK) {
-    status = h5_fail(h->path, path, "cannot close a property list");
+    status = whirl_h5i_fail(h->path, path, "cannot close a property list");
     (void)H5Dclose(*out);
   }
   return status;
@@ -467,7 +369,7 @@ static int dataset_fill(const whirl_h5 *h, const char *path, hid_t d, size_t n,
 {
   int status = WHIRL_OK;
   if (n > 0 && H5Dwrite(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0) {
-    return h5_fail(h->path, path, "cannot write dataset");
+    return whirl_h5i_fail(h->path, path, "cannot write dataset");
   }
   status = attr_put_string(h, path, d, "units", units);
   if (status == WHIRL_OK) {
@@ -488,7 +390,7 @@ static int dataset_write(const whirl_h5 *h, const char *path, hid_t space, hid_t
   }
   status = dataset_fill(h, path, d, n, data, units, description);
   if (H5Dclose(d) < 0 && status == WHIRL_OK) {
-    status = h5_fail(h->path, path, "cannot close dataset");
+    status = whirl_h5i_fail(h->path, path, "cannot close dataset");
   }
   return status;
 }
@@ -497,21 +399,10 @@ static int write_new(whirl_h5 *h, const char *path, int rank, const size_t *dims
                      const double *data, const char *units, const char *description);
 static int space_count(const char *file, const char *obj, hid_t space, size_t *n);
 
-/* A failed write or flush: the reserve goes, so that what follows (undoing
- * the failed step, closing) has room. */
-static int failing(whirl_h5 *h, int status)
-{
-  if (status == WHIRL_EIO && h != NULL) {
-    h->failed = 1;
-    release_reserve(h);
-  }
-  return status;
-}
-
 int whirl_h5_write(whirl_h5 *h, const char *path, int rank, const size_t *dims,
                    const double *data, const char *units, const char *description)
 {
-  return failing(h, write_new(h, path, rank, dims, data, units, description));
+  return whirl_h5i_failing(h, write_new(h, path, rank, dims, data, units, description));
 }
 
 static int write_new(whirl_h5 *h, const char *path, int rank, const size_t *dims,
@@ -531,267 +422,13 @@ static int write_new(whirl_h5 *h, const char *path, int rank, const size_t *dims
   if (status == WHIRL_OK) {
     status = dataset_write(h, path, space, dcpl, n, data, units, description);
     if (H5Pclose(dcpl) < 0 && status == WHIRL_OK) {
-      status = h5_fail(h->path, path, "cannot close a property list");
+      status = whirl_h5i_fail(h->path, path, "cannot close a property list");
     }
   }
   if (H5Sclose(space) < 0 && status == WHIRL_OK) {
-    status = h5_fail(h->path, path, "cannot close dataspace");
+    status = whirl_h5i_fail(h->path, path, "cannot close dataspace");
   }
   return status;
-}
-
-/* ---- the file ---------------------------------------------------------- */
-
-static void release_reserve(whirl_h5 *h)
-{
-  if (h->reserve >= 0) {
-    (void)close(h->reserve);
-    h->reserve = -1;
-  }
-}
-
-static void handle_free(whirl_h5 *h)
-{
-  release_reserve(h);
-  free(h->path);
-  free(h->tmp);
-  free(h);
-}
-
-/* A handle with the final and temporary names, file not yet open. */
-static int handle_alloc(const char *path, whirl_h5 **out)
-{
-  size_t cap = strlen(path) + sizeof ".tmp." + 3 * sizeof(long);
-  whirl_h5 *h = calloc(1, sizeof *h);
-  if (h != NULL) {
-    h->path = malloc(strlen(path) + 1);
-    h->tmp = malloc(cap);
-  }
-  if (h == NULL || h->path == NULL || h->tmp == NULL) {
-    if (h != NULL) {
-      handle_free(h);
-    }
-    WHIRL_FAIL(WHIRL_ENOMEM, "%s: out of memory", path);
-  }
-  memcpy(h->path, path, strlen(path) + 1);
-  snprintf(h->tmp, cap, "%s.tmp.%ld", path, (long)getpid());
-  h->file = H5I_INVALID_HID;
-  h->reserve = -1;
-  *out = h;
-  return WHIRL_OK;
-}
-
-/* Lock the file, but tolerate filesystems without locks (HDF5 >= 1.10.7). */
-static herr_t fapl_locking(hid_t fapl)
-{
-#if H5_VERSION_GE(1, 10, 7)
-  return H5Pset_file_locking(fapl, 1, 1);
-#else
-  (void)fapl;
-  return 0;
-#endif
-}
-
-/* File access: close every open object with the file (so commit and abort
- * always release it) and use the 1.8 format, which stores large attributes
- * such as the scene text densely. */
-static int fapl_make(const char *path, hid_t *out)
-{
-  *out = H5Pcreate(H5P_FILE_ACCESS);
-  if (*out < 0) {
-    return h5_fail(path, "/", "cannot create a file access property list");
-  }
-  if (H5Pset_fclose_degree(*out, H5F_CLOSE_STRONG) < 0 ||
-      H5Pset_libver_bounds(*out, H5F_LIBVER_V18, H5F_LIBVER_LATEST) < 0 ||
-      fapl_locking(*out) < 0) {
-    int status = h5_fail(path, "/", "cannot set file access properties");
-    (void)H5Pclose(*out);
-    return status;
-  }
-  return WHIRL_OK;
-}
-
-static int file_create(whirl_h5 *h)
-{
-  hid_t fapl;
-  int status = fapl_make(h->path, &fapl);
-  if (status != WHIRL_OK) {
-    return status;
-  }
-  errno = 0;
-  h->file = H5Fcreate(h->tmp, H5F_ACC_EXCL, H5P_DEFAULT, fapl);
-  if (h->file < 0 && errno != 0) {
-    status = whirl_error_set(WHIRL_EIO, "%s: cannot create: %s (temporary file %s)", h->path,
-                             strerror(errno), h->tmp);
-  } else if (h->file < 0) {
-    status = h5_fail(h->path, h->tmp, "cannot create");
-  }
-  if (H5Pclose(fapl) < 0 && status == WHIRL_OK) {
-    status = h5_fail(h->path, "/", "cannot close a property list");
-  }
-  return status;
-}
-
-int whirl_h5_create(whirl_h5 **out, const char *path)
-{
-  whirl_h5 *h = NULL;
-  int status;
-  if (out == NULL || !nonempty(path)) {
-    WHIRL_FAIL(WHIRL_EINVAL, "whirl_h5_create: NULL handle pointer or empty path");
-  }
-  *out = NULL;
-  status = quiet();
-  if (status == WHIRL_OK) {
-    status = handle_alloc(path, &h);
-  }
-  if (status != WHIRL_OK) {
-    return status;
-  }
-  status = file_create(h);
-  if (status != WHIRL_OK) {
-    if (h->file >= 0) {
-      (void)H5Fclose(h->file);
-      unlink(h->tmp);
-    }
-    handle_free(h);
-    return status;
-  }
-  *out = h;
-  return WHIRL_OK;
-}
-
-/* Close h's file, the reserve first (its room is for this last flush).
- * H5F_CLOSE_STRONG (fapl_make) closes every object of the file with it. */
-static int close_file(whirl_h5 *h)
-{
-  release_reserve(h);
-  if (h->file < 0) {
-    return WHIRL_OK;
-  }
-  const herr_t e = H5Fclose(h->file);
-  h->file = H5I_INVALID_HID;
-  return e < 0 ? h5_fail(h->path, "/", "cannot close %s", h->published ? h->path : h->tmp)
-               : WHIRL_OK;
-}
-
-int whirl_h5_commit(whirl_h5 *h)
-{
-  int status = WHIRL_OK;
-  if (h == NULL) {
-    WHIRL_FAIL(WHIRL_EINVAL, "whirl_h5_commit: NULL handle");
-  }
-  (void)quiet();
-  if ((status = close_file(h)) != WHIRL_OK) {
-    if (!h->published) {
-      unlink(h->tmp);
-    }
-  } else if (!h->published && rename(h->tmp, h->path) != 0) {
-    status = whirl_error_set(WHIRL_EIO, "%s: cannot rename %s to it: %s (data kept in %s)",
-                             h->path, h->tmp, strerror(errno), h->tmp);
-  }
-  handle_free(h);
-  return status;
-}
-
-void whirl_h5_abort(whirl_h5 *h)
-{
-  if (h == NULL) {
-    return;
-  }
-  (void)quiet();
-  (void)close_file(h);
-  if (!h->published) {
-    unlink(h->tmp);
-  }
-  handle_free(h);
-}
-
-/* ---- growing files (long runs) ----------------------------------------- */
-
-int whirl_h5_reserve(whirl_h5 *h, size_t bytes)
-{
-  const char *name = h->published ? h->path : h->tmp;
-  const char *slash = strrchr(name, '/');
-  char dir[4096];
-  snprintf(dir, sizeof dir, "%.*s", slash ? (int)(slash - name) + 1 : 1, slash ? name : ".");
-  release_reserve(h);
-  if (bytes == 0) {
-    return WHIRL_OK;
-  }
-#ifdef O_TMPFILE
-  h->reserve = open(dir, O_TMPFILE | O_RDWR, 0600);
-#endif
-  if (h->reserve < 0) { /* no O_TMPFILE here: a named file, unlinked at once */
-    char tmpl[4200];
-    snprintf(tmpl, sizeof tmpl, "%s.reserve.XXXXXX", name);
-    h->reserve = mkstemp(tmpl);
-    if (h->reserve >= 0) {
-      unlink(tmpl);
-    }
-  }
-  if (h->reserve < 0) {
-    WHIRL_FAIL(WHIRL_EIO, "%s: cannot reserve disk space beside it: %s", h->path, strerror(errno));
-  }
-  const int e = posix_fallocate(h->reserve, 0, (off_t)bytes);
-  if (e != 0) {
-    release_reserve(h);
-    WHIRL_FAIL(WHIRL_EIO, "%s: cannot reserve %zu bytes beside it: %s", h->path, bytes,
-               strerror(e));
-  }
-  return WHIRL_OK;
-}
-
-int whirl_h5_failed(const whirl_h5 *h) { return h->failed; }
-
-int whirl_h5_publish(whirl_h5 *h)
-{
-  if (h->published) {
-    return WHIRL_OK;
-  }
-  (void)quiet();
-  if (H5Fflush(h->file, H5F_SCOPE_GLOBAL) < 0) {
-    return failing(h, h5_fail(h->path, "/", "cannot flush"));
-  }
-  if (rename(h->tmp, h->path) != 0) {
-    WHIRL_FAIL(WHIRL_EIO, "%s: cannot rename %s to it: %s", h->path, h->tmp, strerror(errno));
-  }
-  h->published = 1;
-  return WHIRL_OK;
-}
-
-int whirl_h5_flush(whirl_h5 *h)
-{
-  (void)quiet();
-  if (H5Fflush(h->file, H5F_SCOPE_GLOBAL) < 0) {
-    return failing(h, h5_fail(h->path, "/", "cannot flush"));
-  }
-  return WHIRL_OK;
-}
-
-int whirl_h5_open_append(whirl_h5 **out, const char *path)
-{
-  whirl_h5 *h = NULL;
-  hid_t fapl;
-  int status = quiet();
-  if (status == WHIRL_OK) {
-    status = handle_alloc(path, &h);
-  }
-  if (status != WHIRL_OK) {
-    return status;
-  }
-  if ((status = fapl_make(path, &fapl)) != WHIRL_OK) {
-    handle_free(h);
-    return status;
-  }
-  h->file = H5Fopen(path, H5F_ACC_RDWR, fapl);
-  (void)H5Pclose(fapl);
-  if (h->file < 0) {
-    handle_free(h);
-    return h5_fail(path, "/", "cannot open for writing");
-  }
-  h->published = 1;
-  *out = h;
-  return WHIRL_OK;
 }
 
 /* Create the empty extendable dataset `path` (rank, rows of row_dims), with
@@ -812,29 +449,29 @@ static int extendable_create(whirl_h5 *h, const char *path, int rank, const hsiz
   hid_t lcpl = H5I_INVALID_HID, d = H5I_INVALID_HID;
   int st = WHIRL_OK;
   if (space < 0 || dcpl < 0 || H5Pset_chunk(dcpl, rank, chunk) < 0) {
-    st = h5_fail(h->path, path, "cannot set up an extendable dataset");
+    st = whirl_h5i_fail(h->path, path, "cannot set up an extendable dataset");
   } else if ((st = lcpl_make(h, path, &lcpl)) == WHIRL_OK) {
     d = H5Dcreate2(h->file, path, H5T_NATIVE_DOUBLE, space, lcpl, dcpl, H5P_DEFAULT);
     if (d < 0) {
-      st = h5_fail(h->path, path, "cannot create");
+      st = whirl_h5i_fail(h->path, path, "cannot create");
     } else {
       st = attr_put_string(h, path, d, "units", units);
       if (st == WHIRL_OK) {
         st = attr_put_string(h, path, d, "description", description);
       }
       if (H5Dclose(d) < 0 && st == WHIRL_OK) {
-        st = h5_fail(h->path, path, "cannot close");
+        st = whirl_h5i_fail(h->path, path, "cannot close");
       }
     }
   }
   if (lcpl >= 0 && H5Pclose(lcpl) < 0 && st == WHIRL_OK) {
-    st = h5_fail(h->path, path, "cannot close a property list");
+    st = whirl_h5i_fail(h->path, path, "cannot close a property list");
   }
   if (dcpl >= 0 && H5Pclose(dcpl) < 0 && st == WHIRL_OK) {
-    st = h5_fail(h->path, path, "cannot close a property list");
+    st = whirl_h5i_fail(h->path, path, "cannot close a property list");
   }
   if (space >= 0 && H5Sclose(space) < 0 && st == WHIRL_OK) {
-    st = h5_fail(h->path, path, "cannot close a dataspace");
+    st = whirl_h5i_fail(h->path, path, "cannot close a dataspace");
   }
   return st;
 }
@@ -848,7 +485,7 @@ static int rows_write(whirl_h5 *h, const char *path, hid_t d, int rank, const hs
   int st = WHIRL_OK;
   if (fs < 0 || H5Sget_simple_extent_ndims(fs) != rank ||
       H5Sget_simple_extent_dims(fs, dims, NULL) < 0) {
-    st = fs < 0 ? h5_fail(h->path, path, "cannot open for appending")
+    st = fs < 0 ? whirl_h5i_fail(h->path, path, "cannot open for appending")
                 : whirl_error_set(WHIRL_EIO, "%s: %s: not of rank %d", h->path, path, rank);
   }
   for (int k = 1; k < rank && st == WHIRL_OK; k++) {
@@ -858,7 +495,7 @@ static int rows_write(whirl_h5 *h, const char *path, hid_t d, int rank, const hs
     count[k] = row[k];
   }
   if (fs >= 0 && H5Sclose(fs) < 0 && st == WHIRL_OK) {
-    st = h5_fail(h->path, path, "cannot close a dataspace");
+    st = whirl_h5i_fail(h->path, path, "cannot close a dataspace");
   }
   fs = H5I_INVALID_HID;
   if (st != WHIRL_OK) {
@@ -871,13 +508,13 @@ static int rows_write(whirl_h5 *h, const char *path, hid_t d, int rank, const hs
       (ms = H5Screate_simple(rank, count, NULL)) < 0 ||
       H5Sselect_hyperslab(fs, H5S_SELECT_SET, start, NULL, count, NULL) < 0 ||
       H5Dwrite(d, H5T_NATIVE_DOUBLE, ms, fs, H5P_DEFAULT, rows) < 0) {
-    st = h5_fail(h->path, path, "cannot append %zu rows", nrows);
+    st = whirl_h5i_fail(h->path, path, "cannot append %zu rows", nrows);
   }
   if (ms >= 0 && H5Sclose(ms) < 0 && st == WHIRL_OK) {
-    st = h5_fail(h->path, path, "cannot close a dataspace");
+    st = whirl_h5i_fail(h->path, path, "cannot close a dataspace");
   }
   if (fs >= 0 && H5Sclose(fs) < 0 && st == WHIRL_OK) {
-    st = h5_fail(h->path, path, "cannot close a dataspace");
+    st = whirl_h5i_fail(h->path, path, "cannot close a dataspace");
   }
   return st;
 }
@@ -898,7 +535,7 @@ static int append(whirl_h5 *h, const char *path, int rank, const size_t *row_dim
     row[k] = row_dims[k - 1];
   }
   int found = 0;
-  int st = quiet();
+  int st = whirl_h5i_quiet();
   if (st == WHIRL_OK) {
     st = path_find(h->file, h->path, path, &found);
   }
@@ -910,12 +547,12 @@ static int append(whirl_h5 *h, const char *path, int rank, const size_t *row_dim
   }
   hid_t d = H5Dopen2(h->file, path, H5P_DEFAULT);
   if (d < 0) {
-    return h5_fail(h->path, path, "cannot open for appending");
+    return whirl_h5i_fail(h->path, path, "cannot open for appending");
   }
   st = rows_write(h, path, d, rank, row, rows, nrows);
   /* closing writes the dataset's cached chunks: it fails when they cannot be */
   if (H5Dclose(d) < 0 && st == WHIRL_OK) {
-    st = h5_fail(h->path, path, "cannot write %zu rows", nrows);
+    st = whirl_h5i_fail(h->path, path, "cannot write %zu rows", nrows);
   }
   return st;
 }
@@ -923,7 +560,7 @@ static int append(whirl_h5 *h, const char *path, int rank, const size_t *row_dim
 int whirl_h5_append(whirl_h5 *h, const char *path, int rank, const size_t *row_dims,
                     const double *rows, size_t nrows, const char *units, const char *description)
 {
-  return failing(h, append(h, path, rank, row_dims, rows, nrows, units, description));
+  return whirl_h5i_failing(h, append(h, path, rank, row_dims, rows, nrows, units, description));
 }
 
 size_t whirl_h5_append_bound(size_t row, size_t rows)
@@ -938,7 +575,7 @@ size_t whirl_h5_append_bound(size_t row, size_t rows)
 int whirl_h5_truncate(whirl_h5 *h, const char *path, size_t nrows)
 {
   hsize_t dims[MAX_RANK];
-  (void)quiet();
+  (void)whirl_h5i_quiet();
   hid_t d = H5Dopen2(h->file, path, H5P_DEFAULT);
   hid_t fs = d >= 0 ? H5Dget_space(d) : H5I_INVALID_HID;
   const int rank = fs >= 0 ? H5Sget_simple_extent_ndims(fs) : -1;
@@ -953,7 +590,7 @@ int whirl_h5_truncate(whirl_h5 *h, const char *path, size_t nrows)
   if (d >= 0 && H5Dclose(d) < 0) {
     ok = 0;
   }
-  return ok ? WHIRL_OK : failing(h, h5_fail(h->path, path, "cannot truncate"));
+  return ok ? WHIRL_OK : whirl_h5i_failing(h, whirl_h5i_fail(h->path, path, "cannot truncate"));
 }
 
 /* Overwrite open dataset d's data if it has n elements; *done says so. */
@@ -962,12 +599,12 @@ static int overwrite(whirl_h5 *h, const char *path, hid_t d, size_t n, const dou
 {
   hid_t space = H5Dget_space(d);
   size_t have = 0;
-  int st = space < 0 ? h5_fail(h->path, path, "cannot get dataspace")
+  int st = space < 0 ? whirl_h5i_fail(h->path, path, "cannot get dataspace")
                      : space_count(h->path, path, space, &have);
   *done = 0;
   if (st == WHIRL_OK && have == n) {
     if (n > 0 && H5Dwrite(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0) {
-      return h5_fail(h->path, path, "cannot write dataset");
+      return whirl_h5i_fail(h->path, path, "cannot write dataset");
     }
     *done = 1;
   }
@@ -993,7 +630,7 @@ static int replace(whirl_h5 *h, const char *path, int rank, const size_t *dims,
   if (found) {
     hid_t d = H5Dopen2(h->file, path, H5P_DEFAULT);
     if (d < 0) {
-      return h5_fail(h->path, path, "cannot open");
+      return whirl_h5i_fail(h->path, path, "cannot open");
     }
     st = overwrite(h, path, d, n, data, &done);
     if (st == WHIRL_OK && done) {
@@ -1003,13 +640,13 @@ static int replace(whirl_h5 *h, const char *path, int rank, const size_t *dims,
       }
     }
     if (H5Dclose(d) < 0 && st == WHIRL_OK) {
-      st = h5_fail(h->path, path, "cannot close dataset");
+      st = whirl_h5i_fail(h->path, path, "cannot close dataset");
     }
     if (st != WHIRL_OK || done) {
       return st;
     }
     if (H5Ldelete(h->file, path, H5P_DEFAULT) < 0) {
-      return h5_fail(h->path, path, "cannot replace");
+      return whirl_h5i_fail(h->path, path, "cannot replace");
     }
   }
   return write_new(h, path, rank, dims, data, units, description);
@@ -1018,14 +655,14 @@ static int replace(whirl_h5 *h, const char *path, int rank, const size_t *dims,
 int whirl_h5_replace(whirl_h5 *h, const char *path, int rank, const size_t *dims,
                      const double *data, const char *units, const char *description)
 {
-  return failing(h, replace(h, path, rank, dims, data, units, description));
+  return whirl_h5i_failing(h, replace(h, path, rank, dims, data, units, description));
 }
 
 /* ---- reading ----------------------------------------------------------- */
 
 static int file_open_ro(const char *file, hid_t *out)
 {
-  int status = quiet();
+  int status = whirl_h5i_quiet();
   if (status != WHIRL_OK) {
     return status;
   }
@@ -1034,7 +671,7 @@ static int file_open_ro(const char *file, hid_t *out)
   }
   *out = H5Fopen(file, H5F_ACC_RDONLY, H5P_DEFAULT);
   if (*out < 0) {
-    return h5_fail(file, "/", "cannot open");
+    return whirl_h5i_fail(file, "/", "cannot open");
   }
   return WHIRL_OK;
 }
@@ -1043,7 +680,7 @@ static int file_open_ro(const char *file, hid_t *out)
 static int file_close(const char *file, hid_t f, int status)
 {
   if (H5Fclose(f) < 0 && status == WHIRL_OK) {
-    status = h5_fail(file, "/", "cannot close");
+    status = whirl_h5i_fail(file, "/", "cannot close");
   }
   return status;
 }
@@ -1054,10 +691,10 @@ static int space_count(const char *file, const char *obj, hid_t space, size_t *n
   hssize_t np = H5Sget_simple_extent_npoints(space);
   int status = WHIRL_OK;
   if (np < 0) {
-    status = h5_fail(file, obj, "cannot count elements");
+    status = whirl_h5i_fail(file, obj, "cannot count elements");
   }
   if (H5Sclose(space) < 0 && status == WHIRL_OK) {
-    status = h5_fail(file, obj, "cannot close dataspace");
+    status = whirl_h5i_fail(file, obj, "cannot close dataspace");
   }
   *n = np < 0 ? 0 : (size_t)np;
   return status;
@@ -1069,7 +706,7 @@ static int dataset_read(const char *file, const char *path, hid_t d, double *dat
   hid_t space = H5Dget_space(d);
   int status;
   if (space < 0) {
-    return h5_fail(file, path, "cannot get dataspace");
+    return whirl_h5i_fail(file, path, "cannot get dataspace");
   }
   status = space_count(file, path, space, n);
   if (status != WHIRL_OK) {
@@ -1079,7 +716,7 @@ static int dataset_read(const char *file, const char *path, hid_t d, double *dat
     WHIRL_FAIL(WHIRL_EINVAL, "%s: %s: %zu elements, room for %zu", file, path, *n, cap);
   }
   if (*n > 0 && H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0) {
-    return h5_fail(file, path, "cannot read dataset");
+    return whirl_h5i_fail(file, path, "cannot read dataset");
   }
   return WHIRL_OK;
 }
@@ -1090,7 +727,7 @@ static int obj_read(const char *file, const char *path, hid_t o, double *data, s
 {
   H5I_type_t t = H5Iget_type(o);
   if (t == H5I_BADID) {
-    return h5_fail(file, path, "cannot get the object type");
+    return whirl_h5i_fail(file, path, "cannot get the object type");
   }
   if (t != H5I_DATASET) {
     WHIRL_FAIL(WHIRL_EIO, "%s: %s: not a dataset", file, path);
@@ -1114,7 +751,7 @@ int whirl_h5_read(const char *file, const char *path, double *data, size_t cap, 
   if (status == WHIRL_OK) {
     status = obj_read(file, path, o, data, cap, n);
     if (H5Oclose(o) < 0 && status == WHIRL_OK) {
-      status = h5_fail(file, path, "cannot close");
+      status = whirl_h5i_fail(file, path, "cannot close");
     }
   }
   return file_close(file, f, status);
@@ -1127,14 +764,14 @@ static int attr_open(const char *file, const char *obj, hid_t o, const char *nam
 {
   htri_t e = H5Aexists(o, name);
   if (e < 0) {
-    return h5_fail(file, obj, "cannot look up attribute %s", name);
+    return whirl_h5i_fail(file, obj, "cannot look up attribute %s", name);
   }
   if (e == 0) {
     WHIRL_FAIL(WHIRL_EIO, "%s: %s: no attribute %s", file, obj, name);
   }
   *out = H5Aopen(o, name, H5P_DEFAULT);
   if (*out < 0) {
-    return h5_fail(file, obj, "cannot open attribute %s", name);
+    return whirl_h5i_fail(file, obj, "cannot open attribute %s", name);
   }
   return WHIRL_OK;
 }
@@ -1150,7 +787,7 @@ static int attr_read_obj(const char *file, const char *obj, hid_t o, const char 
   }
   status = fn(file, obj, a, out, cap);
   if (H5Aclose(a) < 0 && status == WHIRL_OK) {
-    status = h5_fail(file, obj, "cannot close attribute %s", name);
+    status = whirl_h5i_fail(file, obj, "cannot close attribute %s", name);
   }
   return status;
 }
@@ -1172,7 +809,7 @@ static int attr_read(const char *file, const char *obj, const char *name, attr_r
   if (status == WHIRL_OK) {
     status = attr_read_obj(file, obj, o, name, fn, out, cap);
     if (H5Oclose(o) < 0 && status == WHIRL_OK) {
-      status = h5_fail(file, obj, "cannot close");
+      status = whirl_h5i_fail(file, obj, "cannot close");
     }
   }
   return file_close(file, f, status);
@@ -1185,7 +822,7 @@ static int attr_scalar(const char *file, const char *obj, hid_t a)
   hid_t space = H5Aget_space(a);
   int status;
   if (space < 0) {
-    return h5_fail(file, obj, "cannot get an attribute's dataspace");
+    return whirl_h5i_fail(file, obj, "cannot get an attribute's dataspace");
   }
   status = space_count(file, obj, space, &n);
   if (status == WHIRL_OK && n != 1) {
@@ -1199,7 +836,7 @@ static int read_double(const char *file, const char *obj, hid_t a, void *out, si
   int status = attr_scalar(file, obj, a);
   (void)cap;
   if (status == WHIRL_OK && H5Aread(a, H5T_NATIVE_DOUBLE, out) < 0) {
-    status = h5_fail(file, obj, "cannot read attribute as a double");
+    status = whirl_h5i_fail(file, obj, "cannot read attribute as a double");
   }
   return status;
 }
@@ -1227,15 +864,15 @@ static int read_vlen(const char *file, const char *obj, hid_t a, char *buf, size
   int status = WHIRL_OK;
   hid_t mem = H5Tcopy(H5T_C_S1);
   if (mem < 0 || H5Tset_size(mem, H5T_VARIABLE) < 0 || H5Aread(a, mem, &s) < 0) {
-    status = h5_fail(file, obj, "cannot read a string attribute");
+    status = whirl_h5i_fail(file, obj, "cannot read a string attribute");
   } else {
     copy_trunc(buf, cap, s != NULL ? s : "");
   }
   if (s != NULL && H5free_memory(s) < 0 && status == WHIRL_OK) {
-    status = h5_fail(file, obj, "cannot free a string");
+    status = whirl_h5i_fail(file, obj, "cannot free a string");
   }
   if (mem >= 0 && H5Tclose(mem) < 0 && status == WHIRL_OK) {
-    status = h5_fail(file, obj, "cannot close a string type");
+    status = whirl_h5i_fail(file, obj, "cannot close a string type");
   }
   return status;
 }
@@ -1247,7 +884,7 @@ static int read_fixed(const char *file, const char *obj, hid_t a, hid_t type, ch
   size_t size = H5Tget_size(type);
   char *s;
   if (size == 0) {
-    return h5_fail(file, obj, "cannot get a string attribute's size");
+    return whirl_h5i_fail(file, obj, "cannot get a string attribute's size");
   }
   s = malloc(size + 1);
   if (s == NULL) {
@@ -1255,7 +892,7 @@ static int read_fixed(const char *file, const char *obj, hid_t a, hid_t type, ch
   }
   if (H5Aread(a, type, s) < 0) {
     free(s);
-    return h5_fail(file, obj, "cannot read a string attribute");
+    return whirl_h5i_fail(file, obj, "cannot read a string attribute");
   }
   s[size] = '\0';
   copy_trunc(buf, cap, s);
@@ -1270,14 +907,14 @@ static int read_typed(const char *file, const char *obj, hid_t a, hid_t type, ch
   H5T_class_t c = H5Tget_class(type);
   htri_t vlen;
   if (c == H5T_NO_CLASS) {
-    return h5_fail(file, obj, "cannot get an attribute's type class");
+    return whirl_h5i_fail(file, obj, "cannot get an attribute's type class");
   }
   if (c != H5T_STRING) {
     WHIRL_FAIL(WHIRL_EINVAL, "%s: %s: attribute is not a string", file, obj);
   }
   vlen = H5Tis_variable_str(type);
   if (vlen < 0) {
-    return h5_fail(file, obj, "cannot inspect a string type");
+    return whirl_h5i_fail(file, obj, "cannot inspect a string type");
   }
   return vlen ? read_vlen(file, obj, a, buf, cap) : read_fixed(file, obj, a, type, buf, cap);
 }
@@ -1291,11 +928,11 @@ static int read_string(const char *file, const char *obj, hid_t a, void *out, si
   }
   type = H5Aget_type(a);
   if (type < 0) {
-    return h5_fail(file, obj, "cannot get an attribute's type");
+    return whirl_h5i_fail(file, obj, "cannot get an attribute's type");
   }
   status = read_typed(file, obj, a, type, out, cap);
   if (H5Tclose(type) < 0 && status == WHIRL_OK) {
-    status = h5_fail(file, obj, "cannot close an attribute's type");
+    status = whirl_h5i_fail(file, obj, "cannot close an attribute's type");
   }
   return status;
 }
@@ -1369,7 +1006,7 @@ static int view_row(const whirl_h5 *h, const char *src, hid_t fs, int rank, cons
   if (vs >= 0) {
     (void)H5Sclose(vs);
   }
-  return ok ? WHIRL_OK : h5_fail(h->path, dst, "cannot create a view of %s", src);
+  return ok ? WHIRL_OK : whirl_h5i_fail(h->path, dst, "cannot create a view of %s", src);
 }
 
 int whirl_h5_view_rows(whirl_h5 *h, const char *src, const char *dst_group, size_t first,
@@ -1377,7 +1014,7 @@ int whirl_h5_view_rows(whirl_h5 *h, const char *src, const char *dst_group, size
 {
   hsize_t d[MAX_RANK];
   char dst[1024];
-  int st = quiet();
+  int st = whirl_h5i_quiet();
   if (st != WHIRL_OK) {
     return st;
   }
@@ -1385,7 +1022,7 @@ int whirl_h5_view_rows(whirl_h5 *h, const char *src, const char *dst_group, size
   hid_t fs = ds >= 0 ? H5Dget_space(ds) : H5I_INVALID_HID;
   const int rank = fs >= 0 ? H5Sget_simple_extent_ndims(fs) : -1;
   if (rank < 2 || rank > MAX_RANK || H5Sget_simple_extent_dims(fs, d, NULL) < 0) {
-    st = rank == -1 ? h5_fail(h->path, src, "cannot open")
+    st = rank == -1 ? whirl_h5i_fail(h->path, src, "cannot open")
                     : whirl_error_set(WHIRL_EINVAL, "%s: %s: views need rank 2..4, not %d",
                                       h->path, src, rank);
   } else if (first + count > d[0]) {
@@ -1419,7 +1056,7 @@ int whirl_h5_write_long(whirl_h5 *h, const char *path, int rank, const size_t *d
 {
   hsize_t hd[MAX_RANK];
   hid_t space, lcpl, d;
-  int st = quiet();
+  int st = whirl_h5i_quiet();
   if (st != WHIRL_OK) {
     return st;
   }
@@ -1435,7 +1072,7 @@ int whirl_h5_write_long(whirl_h5 *h, const char *path, int rank, const size_t *d
   if ((st = lcpl_make(h, path, &lcpl)) == WHIRL_OK) {
     d = H5Dcreate2(h->file, path, H5T_NATIVE_LONG, space, lcpl, H5P_DEFAULT, H5P_DEFAULT);
     if (d < 0 || H5Dwrite(d, H5T_NATIVE_LONG, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0) {
-      st = h5_fail(h->path, path, "cannot write dataset");
+      st = whirl_h5i_fail(h->path, path, "cannot write dataset");
     }
     if (st == WHIRL_OK && units != NULL) {
       st = attr_put_string(h, path, d, "units", units);
