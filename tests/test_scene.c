@@ -1,4 +1,5 @@
-/* test_scene.c: the scene parser (src/io/scene.c, docs/scenes.md).
+/* test_scene.c: the scene parser (src/io/scene_parse.c, scene_keys.c,
+ * docs/scenes.md).
  *
  * Every scene file is written by the test into a fresh temporary directory,
  * so each test shows its whole input; every error path is provoked and the

@@ -1,30 +1,19 @@
-/* scene.c: the scene file, an INI file of one physical setup (docs/scenes.md).
- *
- * One table (keys[]) says for every key its kind, field, allowed range and
- * unit.  Both ways in end in scene_assign: the INI file through libinih, fed
- * line by line by scene_reader so that the line number is known, and the
- * --set overrides through whirl_scene_set.  Checks of one value happen there;
- * required keys, checks across keys and the derived quantities happen in
- * whirl_scene_finish.  Every failure is one line "FILE:LINE: key: why".
+/* scene_keys.c: what a scene's keys are (docs/scenes.md).  One table
+ * (keys[]) says for every key its kind, field, allowed range and unit;
+ * whirl_scenei_assign checks one value against it, wherever it came from
+ * (the INI file or a --set override, both parsed in scene_parse.c);
+ * whirl_scene_init sets the defaults; whirl_scene_finish checks required
+ * keys and consistency across keys and derives the physical quantities.
+ * Every failure is one line "FILE:LINE: key: why".
  */
-#include "whirl/scene.h"
+#include "scene_impl.h"
 
-#include <ctype.h>
-#include <errno.h>
-#include <fcntl.h>
 #include <float.h>
-#include <ini.h>
-#include <limits.h>
 #include <math.h>
-#include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
 #include <stdio.h>
-#include <stdlib.h>
 #include <string.h>
-#include <strings.h>
-#include <sys/stat.h>
-#include <unistd.h>
 
 #include "whirl/error.h"
 
@@ -105,37 +94,6 @@ static const char *const bool_names[] = {"false", "true", "no", "yes", "off", "o
 static const char *const speed_keys[] = {"drive.rpm", "drive.omega", "drive.sp"};
 #define NSPEED (sizeof speed_keys / sizeof speed_keys[0])
 
-/* ---- messages --------------------------------------------------------- */
-
-typedef struct {
-  const char *origin; /* file name or the --set origin */
-  int line;           /* line in the file or index of the --set */
-} scene_loc;
-
-static int vfail_at(const scene_loc *at, const char *what, const char *fmt, va_list ap)
-{
-  char why[768];
-  vsnprintf(why, sizeof why, fmt, ap);
-  if (what == NULL) {
-    return whirl_error_set(WHIRL_EINVAL, "%s:%d: %s", at->origin, at->line, why);
-  }
-  return whirl_error_set(WHIRL_EINVAL, "%s:%d: %s: %s", at->origin, at->line, what, why);
-}
-
-/* "ORIGIN:LINE: what: why" (or "ORIGIN:LINE: why" when what is NULL). */
-static int fail_at(const scene_loc *at, const char *what, const char *fmt, ...)
-    __attribute__((format(printf, 3, 4)));
-
-static int fail_at(const scene_loc *at, const char *what, const char *fmt, ...)
-{
-  va_list ap;
-  int st;
-  va_start(ap, fmt);
-  st = vfail_at(at, what, fmt, ap);
-  va_end(ap);
-  return st;
-}
-
 /* ---- names ------------------------------------------------------------ */
 
 /* Levenshtein distance, SIZE_MAX for names longer than we ever suggest. */
@@ -198,7 +156,7 @@ static const char *suggest_key(const char *full, const char *bare)
   return s;
 }
 
-static int is_section(const char *name)
+int whirl_scenei_is_section(const char *name)
 {
   size_t i;
   for (i = 0; i < NSECTIONS; i++) {
@@ -220,221 +178,22 @@ static const key_def *find_key(const char *full)
   return NULL;
 }
 
-static int fail_section(const scene_loc *at, const char *name)
+int whirl_scenei_fail_section(const scene_loc *at, const char *name)
 {
   const char *s = suggest_section(name);
   if (s != NULL) {
-    return fail_at(at, NULL, "[%s]: unknown section (did you mean [%s]?)", name, s);
+    return whirl_scenei_fail_at(at, NULL, "[%s]: unknown section (did you mean [%s]?)", name, s);
   }
-  return fail_at(at, NULL, "[%s]: unknown section", name);
+  return whirl_scenei_fail_at(at, NULL, "[%s]: unknown section", name);
 }
 
 static int fail_key_unknown(const scene_loc *at, const char *full, const char *bare)
 {
   const char *s = suggest_key(full, bare);
   if (s != NULL) {
-    return fail_at(at, full, "unknown key (did you mean %s?)", s);
+    return whirl_scenei_fail_at(at, full, "unknown key (did you mean %s?)", s);
   }
-  return fail_at(at, full, "unknown key");
-}
-
-/* ---- values ----------------------------------------------------------- */
-
-static const char *skip_space(const char *s)
-{
-  while (isspace((unsigned char)*s)) {
-    s++;
-  }
-  return s;
-}
-
-/* Length of the plain decimal number at s, 0 if there is none:
- * [+-] (digits [. digits] | . digits) [(e|E) [+-] digits]. */
-static size_t decimal_span(const char *s)
-{
-  size_t i = 0, digits = 0;
-  if (s[i] == '+' || s[i] == '-') {
-    i++;
-  }
-  while (isdigit((unsigned char)s[i])) {
-    i++, digits++;
-  }
-  if (s[i] == '.') {
-    i++;
-    while (isdigit((unsigned char)s[i])) {
-      i++, digits++;
-    }
-  }
-  if (digits == 0) {
-    return 0;
-  }
-  if (s[i] == 'e' || s[i] == 'E') {
-    size_t j = i + 1, ed = 0;
-    if (s[j] == '+' || s[j] == '-') {
-      j++;
-    }
-    while (isdigit((unsigned char)s[j])) {
-      j++, ed++;
-    }
-    if (ed > 0) {
-      i = j;
-    }
-  }
-  return i;
-}
-
-/* The number at *p (blanks before it skipped); *p moves past it.  NULL when
- * fine, else why not. */
-static const char *number_at(const char **p, double *x)
-{
-  char buf[400];
-  const char *s = *p;
-  while (*s == ' ' || *s == '\t') {
-    s++;
-  }
-  const size_t n = decimal_span(s);
-  if (n == 0) {
-    const char *t = s + (*s == '+' || *s == '-');
-    if (strncasecmp(t, "inf", 3) == 0 || strncasecmp(t, "nan", 3) == 0) {
-      return "not a finite number";
-    }
-    return "not a number";
-  }
-  if (n >= sizeof buf) {
-    return "not a number (too many digits)";
-  }
-  memcpy(buf, s, n);
-  buf[n] = '\0';
-  errno = 0;
-  *x = strtod(buf, NULL);
-  if (!isfinite(*x)) {
-    return "not a finite number";
-  }
-  if (errno == ERANGE) { /* below DBL_MIN: subnormal or rounded to 0 */
-    return "underflows (nonzero but smaller in magnitude than 2.2e-308, the smallest normal "
-           "double)";
-  }
-  *p = s + n;
-  return NULL;
-}
-
-const char *whirl_scene_number(const char *s, double *x)
-{
-  const char *p = s;
-  const char *why = number_at(&p, x);
-  if (why == NULL && *skip_space(p) != '\0') {
-    const char *t = s;
-    while (*t == ' ' || *t == '\t') {
-      t++;
-    }
-    t += *t == '+' || *t == '-';
-    why = t[0] == '0' && (t[1] == 'x' || t[1] == 'X')
-              ? "not a plain decimal number (hexadecimal is not taken)"
-              : "not a number";
-  }
-  return why;
-}
-
-int whirl_scene_integer(const char *s, int *v)
-{
-  char *end;
-  const char *d = s + (*s == '+' || *s == '-');
-  if (*d < '0' || *d > '9') {
-    return 0;
-  }
-  errno = 0;
-  long l = strtol(s, &end, 10);
-  if (end == s || *end != '\0' || errno == ERANGE || l < INT_MIN || l > INT_MAX) {
-    return 0;
-  }
-  *v = (int)l;
-  return 1;
-}
-
-/* Splits s at ':' into at most four fields of buf; returns their number. */
-static int range_fields(char *buf, char **field)
-{
-  int n = 0;
-  for (char *p = buf; n < 4; n++) {
-    field[n] = p;
-    p = strchr(p, ':');
-    if (p == NULL) {
-      return n + 1;
-    }
-    *p++ = '\0';
-  }
-  return n;
-}
-
-const char *whirl_scene_range(const char *s, double *min, double *max, int *count, int *parts)
-{
-  static _Thread_local char msg[128];
-  char buf[256], *field[4];
-  const char *w = NULL;
-  if (strlen(s) >= sizeof buf) {
-    return "too long";
-  }
-  strcpy(buf, s);
-  const int n = range_fields(buf, field);
-  if (n > 3) {
-    return "expected MIN:MAX:COUNT (or MIN:MAX, or one value)";
-  }
-  if ((w = whirl_scene_number(field[0], min)) != NULL) {
-    snprintf(msg, sizeof msg, "MIN '%.20s' is %s", field[0], w);
-    return msg;
-  }
-  *max = *min;
-  *count = 1;
-  *parts = n;
-  if (n >= 2 && (w = whirl_scene_number(field[1], max)) != NULL) {
-    snprintf(msg, sizeof msg, "MAX '%.20s' is %s", field[1], w);
-    return msg;
-  }
-  if (n == 3 && !whirl_scene_integer(field[2], count)) {
-    snprintf(msg, sizeof msg, "COUNT '%.20s' is not an integer", field[2]);
-    return msg;
-  }
-  if (!(*min > 0)) {
-    return "MIN must be > 0 (the values are log-spaced)";
-  }
-  if (!(*max >= *min)) {
-    return "MAX must not be below MIN";
-  }
-  if (*count < 1 || *count > 10000000) {
-    return "COUNT must be between 1 and 1e7";
-  }
-  if (n == 3 && *count == 1 && *max != *min) {
-    return "COUNT = 1 needs MIN = MAX";
-  }
-  return NULL;
-}
-
-double whirl_scene_range_value(double min, double max, int count, int i)
-{
-  if (count <= 1) {
-    return min;
-  }
-  if (i == count - 1) {
-    return max;
-  }
-  return min * pow(max / min, (double)i / (count - 1));
-}
-
-/* 0: ok, 1: not an integer, 2: does not fit in a long.  Plain decimal
- * digits with an optional sign. */
-static int parse_long(const char *s, long *x)
-{
-  char *end;
-  const char *d = s + (*s == '+' || *s == '-');
-  if (!isdigit((unsigned char)*d)) {
-    return 1;
-  }
-  errno = 0;
-  *x = strtol(s, &end, 10);
-  if (end == s || *skip_space(end) != '\0') {
-    return 1;
-  }
-  return errno == ERANGE ? 2 : 0;
+  return whirl_scenei_fail_at(at, full, "unknown key");
 }
 
 static int in_range(const key_def *k, double x)
@@ -466,7 +225,7 @@ static int fail_range(const key_def *k, const char *v, const scene_loc *at)
 {
   char range[96];
   range_text(k, range, sizeof range);
-  return fail_at(at, k->name, "must be %s (got %s)", range, v);
+  return whirl_scenei_fail_at(at, k->name, "must be %s (got %s)", range, v);
 }
 
 static int set_real(whirl_scene *sc, const key_def *k, const char *v, const scene_loc *at)
@@ -474,7 +233,7 @@ static int set_real(whirl_scene *sc, const key_def *k, const char *v, const scen
   double x;
   const char *why = whirl_scene_number(v, &x);
   if (why != NULL) {
-    return fail_at(at, k->name, "%s (got '%s')", why, v);
+    return whirl_scenei_fail_at(at, k->name, "%s (got '%s')", why, v);
   }
   if (!in_range(k, x)) {
     return fail_range(k, v, at);
@@ -489,9 +248,9 @@ static int set_real(whirl_scene *sc, const key_def *k, const char *v, const scen
 static int set_int(whirl_scene *sc, const key_def *k, const char *v, const scene_loc *at)
 {
   long x;
-  int bad = parse_long(v, &x);
+  int bad = whirl_scenei_parse_long(v, &x);
   if (bad == 1) {
-    return fail_at(at, k->name, "not an integer (got '%s')", v);
+    return whirl_scenei_fail_at(at, k->name, "not an integer (got '%s')", v);
   }
   if (bad == 2 || !in_range(k, (double)x)) {
     return fail_range(k, v, at);
@@ -521,7 +280,7 @@ static int fail_choice(const key_def *k, const char *const *names, const char *v
   for (i = 0; names[i] != NULL && len < sizeof list; i++) {
     len += (size_t)snprintf(list + len, sizeof list - len, "%s%s", i ? ", " : "", names[i]);
   }
-  return fail_at(at, k->name, "must be one of %s (got '%s')", list, v);
+  return whirl_scenei_fail_at(at, k->name, "must be one of %s (got '%s')", list, v);
 }
 
 static int set_choice(whirl_scene *sc, const key_def *k, const char *v, const scene_loc *at)
@@ -550,7 +309,7 @@ static int set_text(whirl_scene *sc, const key_def *k, const char *v, const scen
 {
   size_t n = strlen(v);
   if (n >= sizeof sc->file) {
-    return fail_at(at, k->name, "longer than %zu characters", sizeof sc->file - 1);
+    return whirl_scenei_fail_at(at, k->name, "longer than %zu characters", sizeof sc->file - 1);
   }
   memcpy(field(sc, k->off), v, n + 1);
   return WHIRL_OK;
@@ -632,7 +391,7 @@ static void replace_rate(whirl_scene *sc, const key_def *k)
 }
 
 /* seen[] (NULL for --set): line where each key was given in this file. */
-static int scene_assign(whirl_scene *sc, const char *section, const char *key, const char *value,
+int whirl_scenei_assign(whirl_scene *sc, const char *section, const char *key, const char *value,
                         const scene_loc *at, int *seen)
 {
   char full[128];
@@ -640,10 +399,10 @@ static int scene_assign(whirl_scene *sc, const char *section, const char *key, c
   size_t ik;
   int st;
   if (section[0] == '\0') {
-    return fail_at(at, key, "key outside any [section]");
+    return whirl_scenei_fail_at(at, key, "key outside any [section]");
   }
-  if (!is_section(section)) {
-    return fail_section(at, section);
+  if (!whirl_scenei_is_section(section)) {
+    return whirl_scenei_fail_section(at, section);
   }
   snprintf(full, sizeof full, "%s.%s", section, key);
   if ((k = find_key(full)) == NULL) {
@@ -651,10 +410,10 @@ static int scene_assign(whirl_scene *sc, const char *section, const char *key, c
   }
   ik = (size_t)(k - keys);
   if (seen != NULL && seen[ik] != 0) {
-    return fail_at(at, k->name, "given twice (first at line %d)", seen[ik]);
+    return whirl_scenei_fail_at(at, k->name, "given twice (first at line %d)", seen[ik]);
   }
   if (value[0] == '\0') {
-    return fail_at(at, k->name, "empty value (leave the key out for its default)");
+    return whirl_scenei_fail_at(at, k->name, "empty value (leave the key out for its default)");
   }
   if ((st = set_value(sc, k, value, at)) != WHIRL_OK) {
     return st;
@@ -670,293 +429,6 @@ static int scene_assign(whirl_scene *sc, const char *section, const char *key, c
 }
 
 /* ---- the INI file ----------------------------------------------------- */
-
-typedef struct {
-  whirl_scene *sc;
-  const char *text; /* the whole scene, len bytes (may hold NUL bytes) */
-  size_t len, pos;  /* pos: start of the next line */
-  scene_loc at;     /* the file and its current line */
-  int status;       /* first failure; WHIRL_OK while none */
-  int err_line;     /* line of that failure */
-  int seen[NKEYS];  /* line where each key was given, 0 = not yet */
-} scene_file;
-
-static void file_fail(scene_file *f, int status)
-{
-  f->status = status;
-  f->err_line = f->at.line;
-}
-
-#define BOM "\xEF\xBB\xBF"
-
-/* Drop a UTF-8 byte order mark and leading blanks: inih would take an
- * indented line for the continuation of the previous value.  Only the
- * first line may start with one mark (inih would drop a second silently). */
-static int strip_line_start(scene_file *f, char *s)
-{
-  char *p = s;
-  if (f->at.line == 1 && memcmp(p, BOM, 3) == 0) {
-    p += 3;
-  }
-  if (memcmp(p, BOM, 3) == 0) {
-    return fail_at(&f->at, NULL, "byte order mark not at the start of the file");
-  }
-  while (*p == ' ' || *p == '\t') {
-    p++;
-  }
-  if (p != s) {
-    memmove(s, p, strlen(p) + 1);
-  }
-  return WHIRL_OK;
-}
-
-/* A scene is text: no NUL byte (what follows it would be ignored), no
- * control character but tab, and CR only before LF (or at the end). */
-static int check_bytes(const scene_loc *at, const char *s, size_t n)
-{
-  for (size_t i = 0; i < n; i++) {
-    const unsigned char c = (unsigned char)s[i];
-    if (c == '\0') {
-      return fail_at(at, NULL, "NUL byte at column %zu (a scene is text; what follows it would "
-                     "be ignored)", i + 1);
-    }
-    if ((c < 0x20 && c != '\t' && c != '\n' && !(c == '\r' && (i + 1 == n || s[i + 1] == '\n'))) ||
-        c == 0x7f) {
-      return fail_at(at, NULL, "control character 0x%02x at column %zu (a scene is text)", c,
-                     i + 1);
-    }
-  }
-  return WHIRL_OK;
-}
-
-/* A section header is checked where it stands, even if no key follows;
- * only blanks or a comment may follow its ']'. */
-static int check_header(const scene_file *f, const char *s)
-{
-  char name[64];
-  const char *end = strchr(s, ']');
-  size_t n;
-  if (s[0] != '[' || end == NULL) {
-    return WHIRL_OK; /* a key, a comment, or a syntax error that inih reports */
-  }
-  n = (size_t)(end - s - 1);
-  snprintf(name, sizeof name, "%.*s", (int)(n < sizeof name ? n : sizeof name - 1), s + 1);
-  if (!is_section(name)) {
-    return fail_section(&f->at, name);
-  }
-  const char *rest = skip_space(end + 1);
-  if (*rest != '\0' && *rest != ';' && *rest != '#') {
-    size_t m = strcspn(rest, "\r\n");
-    return fail_at(&f->at, NULL, "[%s]: text after the section header ('%.*s')", name,
-                   (int)(m < 20 ? m : 20), rest);
-  }
-  return WHIRL_OK;
-}
-
-/* ini_reader over the text in memory, a line at a time, counting lines so
- * that f->at.line is the handler's line. */
-static char *scene_reader(char *str, int num, void *stream)
-{
-  scene_file *f = stream;
-  if (f->status != WHIRL_OK || f->pos >= f->len) {
-    return NULL; /* stop at the first failure */
-  }
-  const char *line = f->text + f->pos;
-  const char *nl = memchr(line, '\n', f->len - f->pos);
-  const size_t n = nl ? (size_t)(nl - line) + 1 : f->len - f->pos; /* with its '\n' */
-  f->at.line++;
-  f->pos += n;
-  if (check_bytes(&f->at, line, n) != WHIRL_OK) {
-    file_fail(f, WHIRL_EINVAL);
-    return NULL;
-  }
-  if (n + 1 > (size_t)num) {
-    file_fail(f, fail_at(&f->at, NULL, "line too long (more than %d characters)", num - 2));
-    return NULL;
-  }
-  memcpy(str, line, n);
-  str[n] = '\0';
-  if (strip_line_start(f, str) != WHIRL_OK || check_header(f, str) != WHIRL_OK) {
-    file_fail(f, WHIRL_EINVAL);
-    return NULL;
-  }
-  return str;
-}
-
-/* Copy value without a '#' comment (inih strips only ';' comments). */
-static int strip_hash_comment(const char *value, char *out, size_t n)
-{
-  size_t i;
-  for (i = 0; value[i] != '\0'; i++) {
-    if (value[i] == '#' && (i == 0 || value[i - 1] == ' ' || value[i - 1] == '\t')) {
-      break;
-    }
-  }
-  if (i >= n) {
-    return -1;
-  }
-  memcpy(out, value, i);
-  while (i > 0 && isspace((unsigned char)out[i - 1])) {
-    i--;
-  }
-  out[i] = '\0';
-  return 0;
-}
-
-static int scene_handler(void *user, const char *section, const char *name, const char *value)
-{
-  scene_file *f = user;
-  char v[512];
-  int st;
-  if (strip_hash_comment(value, v, sizeof v) != 0) {
-    st = fail_at(&f->at, name, "value longer than %zu characters", sizeof v - 1);
-  } else {
-    st = scene_assign(f->sc, section, name, v, &f->at, f->seen);
-  }
-  if (st != WHIRL_OK) {
-    file_fail(f, st);
-    return 0;
-  }
-  return 1;
-}
-
-/* Turn what ini_parse_stream returned into our status. */
-static int file_status(const scene_file *f, int ret)
-{
-  if (ret == -2) {
-    return whirl_error_set(WHIRL_ENOMEM, "%s: out of memory", f->at.origin);
-  }
-  if (ret > 0 && (f->status == WHIRL_OK || ret < f->err_line)) {
-    scene_loc at = {f->at.origin, ret};
-    whirl_error_clear(); /* the earliest line's error is reported, not a later key's */
-    return fail_at(&at, NULL, "syntax error (expected '[section]' or 'key = value')");
-  }
-  return f->status;
-}
-
-int whirl_scene_load_text(whirl_scene *sc, const char *origin, const char *text, size_t len)
-{
-  scene_file f = {0};
-  f.sc = sc;
-  f.at.origin = origin;
-  f.text = text;
-  f.len = len;
-  const int st = file_status(&f, ini_parse_stream(scene_reader, &f, scene_handler, &f));
-  if (st == WHIRL_OK) {
-    snprintf(sc->source, sizeof sc->source, "%s", origin);
-    sc->source_lines = f.at.line;
-  }
-  return st;
-}
-
-int whirl_scene_read_file(const char *path, size_t cap, char **text, size_t *len)
-{
-  struct stat st;
-  *text = NULL;
-  *len = 0;
-  /* O_NONBLOCK: opening a FIFO must not wait for a writer */
-  const int fd = open(path, O_RDONLY | O_NONBLOCK | O_CLOEXEC | O_NOCTTY);
-  if (fd < 0) {
-    WHIRL_FAIL(WHIRL_EINVAL, "%s: cannot open: %s", path, strerror(errno));
-  }
-  if (fstat(fd, &st) != 0) {
-    const int e = errno;
-    close(fd);
-    WHIRL_FAIL(WHIRL_EIO, "%s: cannot stat: %s", path, strerror(e));
-  }
-  if (!S_ISREG(st.st_mode)) {
-    close(fd);
-    WHIRL_FAIL(WHIRL_EINVAL, "%s: not a regular file", path);
-  }
-  if ((unsigned long long)st.st_size > cap) {
-    close(fd);
-    WHIRL_FAIL(WHIRL_EINVAL, "%s: larger than %zu %s", path,
-               cap % (1u << 20) == 0 ? cap >> 20 : cap, cap % (1u << 20) == 0 ? "MiB" : "bytes");
-  }
-  char *buf = malloc(cap + 1);
-  if (buf == NULL) {
-    close(fd);
-    WHIRL_FAIL(WHIRL_ENOMEM, "%s: no memory to read it", path);
-  }
-  size_t n = 0;
-  for (;;) { /* to the end, or past cap if it grew meanwhile */
-    const ssize_t r = read(fd, buf + n, cap + 1 - n);
-    if (r < 0 && errno == EINTR) {
-      continue;
-    }
-    if (r < 0) {
-      const int e = errno;
-      free(buf);
-      close(fd);
-      WHIRL_FAIL(WHIRL_EIO, "%s: read error: %s", path, strerror(e));
-    }
-    if (r == 0 || (n += (size_t)r) > cap) {
-      break;
-    }
-  }
-  close(fd);
-  if (n > cap) {
-    free(buf);
-    WHIRL_FAIL(WHIRL_EINVAL, "%s: larger than %zu %s", path,
-               cap % (1u << 20) == 0 ? cap >> 20 : cap, cap % (1u << 20) == 0 ? "MiB" : "bytes");
-  }
-  buf[n] = '\0';
-  *text = buf;
-  *len = n;
-  return WHIRL_OK;
-}
-
-int whirl_scene_load(whirl_scene *sc, const char *path)
-{
-  char *text;
-  size_t len;
-  int st = whirl_scene_read_file(path, WHIRL_SCENE_MAX_BYTES, &text, &len);
-  if (st != WHIRL_OK) {
-    return st;
-  }
-  st = whirl_scene_load_text(sc, path, text, len);
-  free(text);
-  return st;
-}
-
-/* ---- --set overrides -------------------------------------------------- */
-
-static char *trim(char *s)
-{
-  char *end;
-  while (isspace((unsigned char)*s)) {
-    s++;
-  }
-  end = s + strlen(s);
-  while (end > s && isspace((unsigned char)end[-1])) {
-    *--end = '\0';
-  }
-  return s;
-}
-
-int whirl_scene_set(whirl_scene *sc, const char *assignment, const char *origin, int index)
-{
-  scene_loc at = {origin, index};
-  char buf[512], *eq, *dot, *lhs;
-  if (strlen(assignment) >= sizeof buf) {
-    return fail_at(&at, NULL, "override longer than %zu characters", sizeof buf - 1);
-  }
-  const size_t used = strlen(sc->overrides);
-  if (used + strlen(assignment) + 2 < sizeof sc->overrides) {
-    snprintf(sc->overrides + used, sizeof sc->overrides - used, "%s\n", assignment);
-  }
-  snprintf(buf, sizeof buf, "%s", assignment);
-  eq = strchr(buf, '=');
-  lhs = eq != NULL ? (*eq = '\0', trim(buf)) : buf;
-  dot = strchr(lhs, '.');
-  if (eq == NULL || dot == NULL || dot == lhs || dot[1] == '\0') {
-    return fail_at(&at, NULL, "'%s': malformed override (expected section.key=value)",
-                   assignment);
-  }
-  *dot = '\0';
-  return scene_assign(sc, trim(lhs), trim(dot + 1), trim(eq + 1), &at, NULL);
-}
-
 /* ---- defaults --------------------------------------------------------- */
 
 void whirl_scene_init(whirl_scene *sc)
@@ -1004,7 +476,7 @@ static int fail_key(const whirl_scene *sc, const char *name, const char *fmt, ..
     at.line = r->line;
   }
   va_start(ap, fmt);
-  st = vfail_at(&at, name, fmt, ap);
+  st = whirl_scenei_vfail_at(&at, name, fmt, ap);
   va_end(ap);
   return st;
 }
@@ -1043,7 +515,8 @@ static int check_transverse(const whirl_scene *sc)
     return fail_key(sc, "drive.mode", "'transverse_torque' needs numerics.model = rod");
   }
   if (sc->twist) {
-    return fail_key(sc, "rod.twist", "the pin of transverse_torque has no twist yet (rod.twist = 0)");
+    return fail_key(sc, "rod.twist",
+                    "the pin of transverse_torque has no twist yet (rod.twist = 0)");
   }
   if (whirl_scene_find(sc, "drive.psi") != NULL) {
     return fail_key(sc, "drive.psi",
@@ -1053,9 +526,10 @@ static int check_transverse(const whirl_scene *sc)
     return fail_key(sc, "drive.tz", "needs drive.mode = axial_torque");
   }
   if (namp != 1) {
-    return fail_key(sc, namp ? later_of(sc, "drive.txy", "drive.torque") : "drive.torque",
-                    namp ? "give only one of drive.torque, drive.txy"
-                         : "required key missing with drive.mode = transverse_torque (or drive.txy)");
+    return fail_key(
+        sc, namp ? later_of(sc, "drive.txy", "drive.torque") : "drive.torque",
+        namp ? "give only one of drive.torque, drive.txy"
+             : "required key missing with drive.mode = transverse_torque (or drive.txy)");
   }
   if (whirl_scene_find(sc, "drive.torque") != NULL && !(sc->torque > 0)) {
     return fail_key(sc, "drive.torque",
@@ -1070,7 +544,8 @@ static int check_drive(const whirl_scene *sc)
   int last = -1, prev = -1;
   size_t i;
   if (sc->drive != WHIRL_DRIVE_AXIAL_TORQUE && whirl_scene_find(sc, "numerics.step") != NULL) {
-    return fail_key(sc, "numerics.step", "needs drive.mode = axial_torque (the other runs use IDA)");
+    return fail_key(sc, "numerics.step",
+                    "needs drive.mode = axial_torque (the other runs use IDA)");
   }
   if (sc->drive != WHIRL_DRIVE_TRANSVERSE_TORQUE) {
     if (whirl_scene_find(sc, "drive.txy") != NULL) {
@@ -1092,18 +567,21 @@ static int check_drive(const whirl_scene *sc)
       return fail_key(sc, "drive.mode", "'axial_torque' needs numerics.model = rod");
     }
     if (whirl_scene_find(sc, "numerics.step") != NULL && sc->steady_tol > 0) {
-      return fail_key(sc, later_of(sc, "numerics.step", "numerics.steady_tol"),
-                      "numerics.steady_tol needs the IDA run: not with numerics.step (backward Euler)");
+      return fail_key(
+          sc, later_of(sc, "numerics.step", "numerics.steady_tol"),
+          "numerics.steady_tol needs the IDA run: not with numerics.step (backward Euler)");
     }
     if (ntorque != 1) {
       return fail_key(sc, ntorque ? "drive.tz" : "drive.torque",
-                      ntorque ? "give only one of drive.torque, drive.tz"
-                              : "required key missing with drive.mode = axial_torque (or drive.tz)");
+                      ntorque
+                          ? "give only one of drive.torque, drive.tz"
+                          : "required key missing with drive.mode = axial_torque (or drive.tz)");
     }
   } else if (ntorque > 0) {
     return whirl_scene_find(sc, "drive.tz")
                ? fail_key(sc, "drive.tz", "needs drive.mode = axial_torque")
-               : fail_key(sc, "drive.torque", "needs drive.mode = axial_torque or transverse_torque");
+               : fail_key(sc, "drive.torque",
+                          "needs drive.mode = axial_torque or transverse_torque");
   }
   for (i = 0; i < NSPEED; i++) {
     int r = record_index(sc, speed_keys[i]);
@@ -1214,7 +692,8 @@ static int derive(whirl_scene *sc)
                     p->tau);
   }
   const int rate_free = sc->drive == WHIRL_DRIVE_AXIAL_TORQUE && p->omega == 0;
-  if (!rate_free && !(isfinite(p->omega) && p->omega != 0 && isfinite(p->sp) && isfinite(p->l_omega))) {
+  if (!rate_free &&
+      !(isfinite(p->omega) && p->omega != 0 && isfinite(p->sp) && isfinite(p->l_omega))) {
     return fail_key(sc, speed_key(sc),
                     "gives omega = %g rad/s, Sp = %g, l_omega = %g m: must be finite and nonzero",
                     p->omega, p->sp, p->l_omega);
@@ -1230,7 +709,7 @@ static int check_schedule(whirl_scene *sc)
 {
   const char *p = sc->schedule, *why;
   sc->nsched = 0;
-  if (*skip_space(p) == '\0') {
+  if (*whirl_scenei_skip_space(p) == '\0') {
     return WHIRL_OK;
   }
   for (;;) {
@@ -1238,17 +717,17 @@ static int check_schedule(whirl_scene *sc)
     if (sc->nsched >= WHIRL_SCENE_MAX_SCHEDULE) {
       return fail_key(sc, "drive.schedule", "more than %d points", WHIRL_SCENE_MAX_SCHEDULE);
     }
-    const char *at = skip_space(p);
+    const char *at = whirl_scenei_skip_space(p);
     if (*at == '\0' || *at == ',') {
       return fail_key(sc, "drive.schedule", "%s (expected TIME:FRACTION)",
                       sc->nsched > 0 ? "a ',' with no point after it" : "no point before ','");
     }
-    if ((why = number_at(&p, &t)) != NULL || *p != ':') {
+    if ((why = whirl_scenei_number_at(&p, &t)) != NULL || *p != ':') {
       return fail_key(sc, "drive.schedule", "expected TIME:FRACTION pairs (at '%.20s'%s%s)", at,
                       why ? ": TIME " : "", why ? why : "");
     }
     p++;
-    if ((why = number_at(&p, &f)) != NULL) {
+    if ((why = whirl_scenei_number_at(&p, &f)) != NULL) {
       return fail_key(sc, "drive.schedule", "expected TIME:FRACTION pairs (at '%.20s': FRACTION %s)",
                       at, why);
     }
@@ -1262,7 +741,7 @@ static int check_schedule(whirl_scene *sc)
     sc->sched_t[sc->nsched] = t;
     sc->sched_f[sc->nsched] = f;
     sc->nsched++;
-    p = skip_space(p);
+    p = whirl_scenei_skip_space(p);
     if (*p == '\0') {
       return WHIRL_OK;
     }

@@ -1,0 +1,537 @@
+/* scene_parse.c: reading a scene (docs/scenes.md): the INI file through
+ * libinih, fed line by line by scene_reader so that the line number is
+ * known, with the strict format checks inih does not make (text only, a
+ * byte order mark only first, no indented lines, nothing after a section
+ * header, '#' comments); the --set overrides; the numbers, integers and
+ * ranges scene files and the command line take; and the one-line messages
+ * "FILE:LINE: key: why".  What the keys are and mean (the table, ranges,
+ * defaults, consistency, derived quantities) is in scene_keys.c.
+ */
+#include "scene_impl.h"
+
+#include <ctype.h>
+#include <errno.h>
+#include <fcntl.h>
+#include <ini.h>
+#include <limits.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <strings.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "whirl/error.h"
+
+/* ---- messages --------------------------------------------------------- */
+
+int whirl_scenei_vfail_at(const scene_loc *at, const char *what, const char *fmt, va_list ap)
+{
+  char why[768];
+  vsnprintf(why, sizeof why, fmt, ap);
+  if (what == NULL) {
+    return whirl_error_set(WHIRL_EINVAL, "%s:%d: %s", at->origin, at->line, why);
+  }
+  return whirl_error_set(WHIRL_EINVAL, "%s:%d: %s: %s", at->origin, at->line, what, why);
+}
+
+int whirl_scenei_fail_at(const scene_loc *at, const char *what, const char *fmt, ...)
+{
+  va_list ap;
+  int st;
+  va_start(ap, fmt);
+  st = whirl_scenei_vfail_at(at, what, fmt, ap);
+  va_end(ap);
+  return st;
+}
+
+/* ---- values ----------------------------------------------------------- */
+
+const char *whirl_scenei_skip_space(const char *s)
+{
+  while (isspace((unsigned char)*s)) {
+    s++;
+  }
+  return s;
+}
+
+/* Length of the plain decimal number at s, 0 if there is none:
+ * [+-] (digits [. digits] | . digits) [(e|E) [+-] digits]. */
+static size_t decimal_span(const char *s)
+{
+  size_t i = 0, digits = 0;
+  if (s[i] == '+' || s[i] == '-') {
+    i++;
+  }
+  while (isdigit((unsigned char)s[i])) {
+    i++, digits++;
+  }
+  if (s[i] == '.') {
+    i++;
+    while (isdigit((unsigned char)s[i])) {
+      i++, digits++;
+    }
+  }
+  if (digits == 0) {
+    return 0;
+  }
+  if (s[i] == 'e' || s[i] == 'E') {
+    size_t j = i + 1, ed = 0;
+    if (s[j] == '+' || s[j] == '-') {
+      j++;
+    }
+    while (isdigit((unsigned char)s[j])) {
+      j++, ed++;
+    }
+    if (ed > 0) {
+      i = j;
+    }
+  }
+  return i;
+}
+
+/* The number at *p (blanks before it skipped); *p moves past it.  NULL when
+ * fine, else why not. */
+const char *whirl_scenei_number_at(const char **p, double *x)
+{
+  char buf[400];
+  const char *s = *p;
+  while (*s == ' ' || *s == '\t') {
+    s++;
+  }
+  const size_t n = decimal_span(s);
+  if (n == 0) {
+    const char *t = s + (*s == '+' || *s == '-');
+    if (strncasecmp(t, "inf", 3) == 0 || strncasecmp(t, "nan", 3) == 0) {
+      return "not a finite number";
+    }
+    return "not a number";
+  }
+  if (n >= sizeof buf) {
+    return "not a number (too many digits)";
+  }
+  memcpy(buf, s, n);
+  buf[n] = '\0';
+  errno = 0;
+  *x = strtod(buf, NULL);
+  if (!isfinite(*x)) {
+    return "not a finite number";
+  }
+  if (errno == ERANGE) { /* below DBL_MIN: subnormal or rounded to 0 */
+    return "underflows (nonzero but smaller in magnitude than 2.2e-308, the smallest normal "
+           "double)";
+  }
+  *p = s + n;
+  return NULL;
+}
+
+const char *whirl_scene_number(const char *s, double *x)
+{
+  const char *p = s;
+  const char *why = whirl_scenei_number_at(&p, x);
+  if (why == NULL && *whirl_scenei_skip_space(p) != '\0') {
+    const char *t = s;
+    while (*t == ' ' || *t == '\t') {
+      t++;
+    }
+    t += *t == '+' || *t == '-';
+    why = t[0] == '0' && (t[1] == 'x' || t[1] == 'X')
+              ? "not a plain decimal number (hexadecimal is not taken)"
+              : "not a number";
+  }
+  return why;
+}
+
+int whirl_scene_integer(const char *s, int *v)
+{
+  char *end;
+  const char *d = s + (*s == '+' || *s == '-');
+  if (*d < '0' || *d > '9') {
+    return 0;
+  }
+  errno = 0;
+  long l = strtol(s, &end, 10);
+  if (end == s || *end != '\0' || errno == ERANGE || l < INT_MIN || l > INT_MAX) {
+    return 0;
+  }
+  *v = (int)l;
+  return 1;
+}
+
+/* Splits s at ':' into at most four fields of buf; returns their number. */
+static int range_fields(char *buf, char **field)
+{
+  int n = 0;
+  for (char *p = buf; n < 4; n++) {
+    field[n] = p;
+    p = strchr(p, ':');
+    if (p == NULL) {
+      return n + 1;
+    }
+    *p++ = '\0';
+  }
+  return n;
+}
+
+const char *whirl_scene_range(const char *s, double *min, double *max, int *count, int *parts)
+{
+  static _Thread_local char msg[128];
+  char buf[256], *field[4];
+  const char *w = NULL;
+  if (strlen(s) >= sizeof buf) {
+    return "too long";
+  }
+  strcpy(buf, s);
+  const int n = range_fields(buf, field);
+  if (n > 3) {
+    return "expected MIN:MAX:COUNT (or MIN:MAX, or one value)";
+  }
+  if ((w = whirl_scene_number(field[0], min)) != NULL) {
+    snprintf(msg, sizeof msg, "MIN '%.20s' is %s", field[0], w);
+    return msg;
+  }
+  *max = *min;
+  *count = 1;
+  *parts = n;
+  if (n >= 2 && (w = whirl_scene_number(field[1], max)) != NULL) {
+    snprintf(msg, sizeof msg, "MAX '%.20s' is %s", field[1], w);
+    return msg;
+  }
+  if (n == 3 && !whirl_scene_integer(field[2], count)) {
+    snprintf(msg, sizeof msg, "COUNT '%.20s' is not an integer", field[2]);
+    return msg;
+  }
+  if (!(*min > 0)) {
+    return "MIN must be > 0 (the values are log-spaced)";
+  }
+  if (!(*max >= *min)) {
+    return "MAX must not be below MIN";
+  }
+  if (*count < 1 || *count > 10000000) {
+    return "COUNT must be between 1 and 1e7";
+  }
+  if (n == 3 && *count == 1 && *max != *min) {
+    return "COUNT = 1 needs MIN = MAX";
+  }
+  return NULL;
+}
+
+double whirl_scene_range_value(double min, double max, int count, int i)
+{
+  if (count <= 1) {
+    return min;
+  }
+  if (i == count - 1) {
+    return max;
+  }
+  return min * pow(max / min, (double)i / (count - 1));
+}
+
+/* 0: ok, 1: not an integer, 2: does not fit in a long.  Plain decimal
+ * digits with an optional sign. */
+int whirl_scenei_parse_long(const char *s, long *x)
+{
+  char *end;
+  const char *d = s + (*s == '+' || *s == '-');
+  if (!isdigit((unsigned char)*d)) {
+    return 1;
+  }
+  errno = 0;
+  *x = strtol(s, &end, 10);
+  if (end == s || *whirl_scenei_skip_space(end) != '\0') {
+    return 1;
+  }
+  return errno == ERANGE ? 2 : 0;
+}
+
+/* ---- the INI file ----------------------------------------------------- */
+
+typedef struct {
+  whirl_scene *sc;
+  const char *text; /* the whole scene, len bytes (may hold NUL bytes) */
+  size_t len, pos;  /* pos: start of the next line */
+  scene_loc at;     /* the file and its current line */
+  int status;       /* first failure; WHIRL_OK while none */
+  int err_line;     /* line of that failure */
+  int seen[WHIRL_SCENE_MAX_KEYS]; /* line where each key was given, 0 = not yet */
+} scene_file;
+
+static void file_fail(scene_file *f, int status)
+{
+  f->status = status;
+  f->err_line = f->at.line;
+}
+
+#define BOM "\xEF\xBB\xBF"
+
+/* Drop a UTF-8 byte order mark and leading blanks: inih would take an
+ * indented line for the continuation of the previous value.  Only the
+ * first line may start with one mark (inih would drop a second silently). */
+static int strip_line_start(scene_file *f, char *s)
+{
+  char *p = s;
+  if (f->at.line == 1 && memcmp(p, BOM, 3) == 0) {
+    p += 3;
+  }
+  if (memcmp(p, BOM, 3) == 0) {
+    return whirl_scenei_fail_at(&f->at, NULL, "byte order mark not at the start of the file");
+  }
+  while (*p == ' ' || *p == '\t') {
+    p++;
+  }
+  if (p != s) {
+    memmove(s, p, strlen(p) + 1);
+  }
+  return WHIRL_OK;
+}
+
+/* A scene is text: no NUL byte (what follows it would be ignored), no
+ * control character but tab, and CR only before LF (or at the end). */
+static int check_bytes(const scene_loc *at, const char *s, size_t n)
+{
+  for (size_t i = 0; i < n; i++) {
+    const unsigned char c = (unsigned char)s[i];
+    if (c == '\0') {
+      return whirl_scenei_fail_at(at, NULL,
+                                  "NUL byte at column %zu (a scene is text; what follows it would "
+                                  "be ignored)",
+                                  i + 1);
+    }
+    if ((c < 0x20 && c != '\t' && c != '\n' && !(c == '\r' && (i + 1 == n || s[i + 1] == '\n'))) ||
+        c == 0x7f) {
+      return whirl_scenei_fail_at(
+          at, NULL, "control character 0x%02x at column %zu (a scene is text)", c, i + 1);
+    }
+  }
+  return WHIRL_OK;
+}
+
+/* A section header is checked where it stands, even if no key follows;
+ * only blanks or a comment may follow its ']'. */
+static int check_header(const scene_file *f, const char *s)
+{
+  char name[64];
+  const char *end = strchr(s, ']');
+  size_t n;
+  if (s[0] != '[' || end == NULL) {
+    return WHIRL_OK; /* a key, a comment, or a syntax error that inih reports */
+  }
+  n = (size_t)(end - s - 1);
+  snprintf(name, sizeof name, "%.*s", (int)(n < sizeof name ? n : sizeof name - 1), s + 1);
+  if (!whirl_scenei_is_section(name)) {
+    return whirl_scenei_fail_section(&f->at, name);
+  }
+  const char *rest = whirl_scenei_skip_space(end + 1);
+  if (*rest != '\0' && *rest != ';' && *rest != '#') {
+    size_t m = strcspn(rest, "\r\n");
+    return whirl_scenei_fail_at(&f->at, NULL, "[%s]: text after the section header ('%.*s')", name,
+                   (int)(m < 20 ? m : 20), rest);
+  }
+  return WHIRL_OK;
+}
+
+/* ini_reader over the text in memory, a line at a time, counting lines so
+ * that f->at.line is the handler's line. */
+static char *scene_reader(char *str, int num, void *stream)
+{
+  scene_file *f = stream;
+  if (f->status != WHIRL_OK || f->pos >= f->len) {
+    return NULL; /* stop at the first failure */
+  }
+  const char *line = f->text + f->pos;
+  const char *nl = memchr(line, '\n', f->len - f->pos);
+  const size_t n = nl ? (size_t)(nl - line) + 1 : f->len - f->pos; /* with its '\n' */
+  f->at.line++;
+  f->pos += n;
+  if (check_bytes(&f->at, line, n) != WHIRL_OK) {
+    file_fail(f, WHIRL_EINVAL);
+    return NULL;
+  }
+  if (n + 1 > (size_t)num) {
+    file_fail(
+        f, whirl_scenei_fail_at(&f->at, NULL, "line too long (more than %d characters)", num - 2));
+    return NULL;
+  }
+  memcpy(str, line, n);
+  str[n] = '\0';
+  if (strip_line_start(f, str) != WHIRL_OK || check_header(f, str) != WHIRL_OK) {
+    file_fail(f, WHIRL_EINVAL);
+    return NULL;
+  }
+  return str;
+}
+
+/* Copy value without a '#' comment (inih strips only ';' comments). */
+static int strip_hash_comment(const char *value, char *out, size_t n)
+{
+  size_t i;
+  for (i = 0; value[i] != '\0'; i++) {
+    if (value[i] == '#' && (i == 0 || value[i - 1] == ' ' || value[i - 1] == '\t')) {
+      break;
+    }
+  }
+  if (i >= n) {
+    return -1;
+  }
+  memcpy(out, value, i);
+  while (i > 0 && isspace((unsigned char)out[i - 1])) {
+    i--;
+  }
+  out[i] = '\0';
+  return 0;
+}
+
+static int scene_handler(void *user, const char *section, const char *name, const char *value)
+{
+  scene_file *f = user;
+  char v[512];
+  int st;
+  if (strip_hash_comment(value, v, sizeof v) != 0) {
+    st = whirl_scenei_fail_at(&f->at, name, "value longer than %zu characters", sizeof v - 1);
+  } else {
+    st = whirl_scenei_assign(f->sc, section, name, v, &f->at, f->seen);
+  }
+  if (st != WHIRL_OK) {
+    file_fail(f, st);
+    return 0;
+  }
+  return 1;
+}
+
+/* Turn what ini_parse_stream returned into our status. */
+static int file_status(const scene_file *f, int ret)
+{
+  if (ret == -2) {
+    return whirl_error_set(WHIRL_ENOMEM, "%s: out of memory", f->at.origin);
+  }
+  if (ret > 0 && (f->status == WHIRL_OK || ret < f->err_line)) {
+    scene_loc at = {f->at.origin, ret};
+    whirl_error_clear(); /* the earliest line's error is reported, not a later key's */
+    return whirl_scenei_fail_at(&at, NULL, "syntax error (expected '[section]' or 'key = value')");
+  }
+  return f->status;
+}
+
+int whirl_scene_load_text(whirl_scene *sc, const char *origin, const char *text, size_t len)
+{
+  scene_file f = {0};
+  f.sc = sc;
+  f.at.origin = origin;
+  f.text = text;
+  f.len = len;
+  const int st = file_status(&f, ini_parse_stream(scene_reader, &f, scene_handler, &f));
+  if (st == WHIRL_OK) {
+    snprintf(sc->source, sizeof sc->source, "%s", origin);
+    sc->source_lines = f.at.line;
+  }
+  return st;
+}
+
+int whirl_scene_read_file(const char *path, size_t cap, char **text, size_t *len)
+{
+  struct stat st;
+  *text = NULL;
+  *len = 0;
+  /* O_NONBLOCK: opening a FIFO must not wait for a writer */
+  const int fd = open(path, O_RDONLY | O_NONBLOCK | O_CLOEXEC | O_NOCTTY);
+  if (fd < 0) {
+    WHIRL_FAIL(WHIRL_EINVAL, "%s: cannot open: %s", path, strerror(errno));
+  }
+  if (fstat(fd, &st) != 0) {
+    const int e = errno;
+    close(fd);
+    WHIRL_FAIL(WHIRL_EIO, "%s: cannot stat: %s", path, strerror(e));
+  }
+  if (!S_ISREG(st.st_mode)) {
+    close(fd);
+    WHIRL_FAIL(WHIRL_EINVAL, "%s: not a regular file", path);
+  }
+  if ((unsigned long long)st.st_size > cap) {
+    close(fd);
+    WHIRL_FAIL(WHIRL_EINVAL, "%s: larger than %zu %s", path,
+               cap % (1u << 20) == 0 ? cap >> 20 : cap, cap % (1u << 20) == 0 ? "MiB" : "bytes");
+  }
+  char *buf = malloc(cap + 1);
+  if (buf == NULL) {
+    close(fd);
+    WHIRL_FAIL(WHIRL_ENOMEM, "%s: no memory to read it", path);
+  }
+  size_t n = 0;
+  for (;;) { /* to the end, or past cap if it grew meanwhile */
+    const ssize_t r = read(fd, buf + n, cap + 1 - n);
+    if (r < 0 && errno == EINTR) {
+      continue;
+    }
+    if (r < 0) {
+      const int e = errno;
+      free(buf);
+      close(fd);
+      WHIRL_FAIL(WHIRL_EIO, "%s: read error: %s", path, strerror(e));
+    }
+    if (r == 0 || (n += (size_t)r) > cap) {
+      break;
+    }
+  }
+  close(fd);
+  if (n > cap) {
+    free(buf);
+    WHIRL_FAIL(WHIRL_EINVAL, "%s: larger than %zu %s", path,
+               cap % (1u << 20) == 0 ? cap >> 20 : cap, cap % (1u << 20) == 0 ? "MiB" : "bytes");
+  }
+  buf[n] = '\0';
+  *text = buf;
+  *len = n;
+  return WHIRL_OK;
+}
+
+int whirl_scene_load(whirl_scene *sc, const char *path)
+{
+  char *text;
+  size_t len;
+  int st = whirl_scene_read_file(path, WHIRL_SCENE_MAX_BYTES, &text, &len);
+  if (st != WHIRL_OK) {
+    return st;
+  }
+  st = whirl_scene_load_text(sc, path, text, len);
+  free(text);
+  return st;
+}
+
+/* ---- --set overrides -------------------------------------------------- */
+
+static char *trim(char *s)
+{
+  char *end;
+  while (isspace((unsigned char)*s)) {
+    s++;
+  }
+  end = s + strlen(s);
+  while (end > s && isspace((unsigned char)end[-1])) {
+    *--end = '\0';
+  }
+  return s;
+}
+
+int whirl_scene_set(whirl_scene *sc, const char *assignment, const char *origin, int index)
+{
+  scene_loc at = {origin, index};
+  char buf[512], *eq, *dot, *lhs;
+  if (strlen(assignment) >= sizeof buf) {
+    return whirl_scenei_fail_at(&at, NULL, "override longer than %zu characters", sizeof buf - 1);
+  }
+  const size_t used = strlen(sc->overrides);
+  if (used + strlen(assignment) + 2 < sizeof sc->overrides) {
+    snprintf(sc->overrides + used, sizeof sc->overrides - used, "%s\n", assignment);
+  }
+  snprintf(buf, sizeof buf, "%s", assignment);
+  eq = strchr(buf, '=');
+  lhs = eq != NULL ? (*eq = '\0', trim(buf)) : buf;
+  dot = strchr(lhs, '.');
+  if (eq == NULL || dot == NULL || dot == lhs || dot[1] == '\0') {
+    return whirl_scenei_fail_at(&at, NULL, "'%s': malformed override (expected section.key=value)",
+                   assignment);
+  }
+  *dot = '\0';
+  return whirl_scenei_assign(sc, trim(lhs), trim(dot + 1), trim(eq + 1), &at, NULL);
+}
