@@ -40,8 +40,7 @@ void whirl_h5_abort(whirl_h5 *h);
  * later leaves a readable file.  Append: rows of an extendable dataset
  * (created, chunked, on the first call; row_dims are the rank-1 trailing
  * dimensions).  Truncate: cut one back to nrows rows.  Replace: write a
- * dataset over an existing one of the same name.  Open-append: reopen a
- * published file for writing (resume). */
+ * dataset over an existing one of the same name. */
 int whirl_h5_publish(whirl_h5 *h);
 int whirl_h5_flush(whirl_h5 *h);
 int whirl_h5_append(whirl_h5 *h, const char *path, int rank, const size_t *row_dims,
@@ -49,7 +48,6 @@ int whirl_h5_append(whirl_h5 *h, const char *path, int rank, const size_t *row_d
 int whirl_h5_truncate(whirl_h5 *h, const char *path, size_t nrows);
 int whirl_h5_replace(whirl_h5 *h, const char *path, int rank, const size_t *dims,
                      const double *data, const char *units, const char *description);
-int whirl_h5_open_append(whirl_h5 **out, const char *path);
 
 /* Disk space held for the end of a growing file: `bytes` are allocated in
  * an unlinked file beside it (freed with the process).  A failed write or

@@ -333,29 +333,3 @@ int whirl_h5_flush(whirl_h5 *h)
   }
   return WHIRL_OK;
 }
-
-int whirl_h5_open_append(whirl_h5 **out, const char *path)
-{
-  whirl_h5 *h = NULL;
-  hid_t fapl;
-  int status = whirl_h5i_quiet();
-  if (status == WHIRL_OK) {
-    status = handle_alloc(path, &h);
-  }
-  if (status != WHIRL_OK) {
-    return status;
-  }
-  if ((status = fapl_make(path, &fapl)) != WHIRL_OK) {
-    handle_free(h);
-    return status;
-  }
-  h->file = H5Fopen(path, H5F_ACC_RDWR, fapl);
-  (void)H5Pclose(fapl);
-  if (h->file < 0) {
-    handle_free(h);
-    return whirl_h5i_fail(path, "/", "cannot open for writing");
-  }
-  h->published = 1;
-  *out = h;
-  return WHIRL_OK;
-}
