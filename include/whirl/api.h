@@ -66,7 +66,7 @@ int whirl_api_continuation(const whirl_api_problem *pb, double sp0, double sp1, 
 void whirl_api_free(void *p);
 
 /* whirl run SCENE [-o OUT] [--set K=V ...] [--force]: load the scene, apply
- * the nsets "section.key=value" overrides, check it (N <= 10000, and unless
+ * the nsets "section.key=value" overrides, check it (N <= WHIRL_MAX_SEGMENTS_RUN, and unless
  * force at most 8 GiB of memory and 16 GiB written), take the lock of out
  * (NULL: no file), run it and write the file; command is recorded in the
  * file's root attribute; row[6] gets the final observables. */

@@ -15,6 +15,7 @@
 #include "cli/opts.h"
 #include "whirl/error.h"
 #include "whirl/h5.h"
+#include "whirl/limits.h"
 #include "whirl/outpath.h"
 #include "whirl/run.h"
 #include "whirl/scene.h"
@@ -49,12 +50,7 @@ static void catch_signals(void)
 #define LIMIT_MEMORY WHIRL_CLI_LIMIT_MEMORY
 #define LIMIT_DISK WHIRL_CLI_LIMIT_DISK
 
-/* The rod's residual has a rounding floor ~eps N^4 (absolute positions as
- * unknowns; 0.3 at N = 6000).  Measured (scenes/rod-sp1000.ini, t_end 1 ..
- * 40 s): the consistent start and IDA work at N = 2000 .. 5800; IDA's
- * Newton iteration fails at t = 0 at N = 6000 and 10000 (not at 7000 ..
- * 9000: a matter of rounding), so runs stop at 5000. */
-#define MAX_SEGMENTS 5000
+/* The most segments of a run, and why: WHIRL_MAX_SEGMENTS_RUN (whirl/limits.h). */
 
 /* A bar with the simulated time and the ETA on a terminal, key=value
  * lines at every tenth otherwise. */
@@ -253,14 +249,14 @@ int whirl_cmd_run(int argc, char **argv)
             out ? out : sc.file, WHIRL_OUTPATH_MAX);
     return 2;
   }
-  if (sc.model == WHIRL_MODEL_ROD && sc.segments > MAX_SEGMENTS) {
+  if (sc.model == WHIRL_MODEL_ROD && sc.segments > WHIRL_MAX_SEGMENTS_RUN) {
     const whirl_scene_key *k = whirl_scene_find(&sc, "rod.segments");
     fprintf(stderr,
             "%s:%d: rod.segments: N = %d is beyond double precision for a run: the residual's "
             "rounding floor (~eps N^4 = %.2g) stalls the integrator's Newton iteration at "
             "t = 0 (measured: from 6000 segments; at most %d)\n",
             k ? k->origin : sc.source, k ? k->line : 0, sc.segments,
-            DBL_EPSILON * pow((double)sc.segments, 4), MAX_SEGMENTS);
+            DBL_EPSILON * pow((double)sc.segments, 4), WHIRL_MAX_SEGMENTS_RUN);
     return 2;
   }
   double mem, disk;

@@ -4,6 +4,7 @@
 #include <math.h>
 #include <stddef.h>
 
+#include "whirl/limits.h"
 #include "whirl/params.h"
 
 void cli_problem_init(cli_problem *pb, cli_opt opts[CLI_PROBLEM_NOPTS], const char *sp_default)
@@ -54,8 +55,8 @@ int cli_problem_check(const cli_spec *spec, cli_problem *pb)
 int cli_problem_rod(const cli_spec *spec, const cli_problem *pb, int segments, int twist,
                     whirl_rod_params *rp)
 {
-  if (segments < 2 || segments > 100000) {
-    return cli_bad(spec, "--segments", "%d: need 2 <= N <= 100000", segments);
+  if (segments < 2 || segments > WHIRL_MAX_SEGMENTS) {
+    return cli_bad(spec, "--segments", "%d: need 2 <= N <= %d", segments, WHIRL_MAX_SEGMENTS);
   }
   const double g = log(pb->slenderness);
   *rp = (whirl_rod_params){segments,         twist, pb->ratio, pb->psi, pb->eccentricity,

@@ -11,6 +11,7 @@
 #include "whirl/continuation.h"
 #include "whirl/error.h"
 #include "whirl/linear.h"
+#include "whirl/limits.h"
 #include "whirl/lock.h"
 #include "whirl/params.h"
 #include "whirl/rod.h"
@@ -20,11 +21,10 @@
 #include "whirl/steady.h"
 #include "whirl/version.h"
 
-/* The limits of `whirl run` (cmd_run.c): memory and disk without force, and
- * the rod's N (condition ~N^4: beyond 1e4 segments that is 1e16). */
+/* The limits of `whirl run` (cmd_run.c): memory and disk without force; the
+ * rod's N is WHIRL_MAX_SEGMENTS_RUN (whirl/limits.h). */
 #define API_LIMIT_MEMORY (8.0 * 1024 * 1024 * 1024)
 #define API_LIMIT_DISK (16.0 * 1024 * 1024 * 1024)
-#define API_MAX_RUN_SEGMENTS 10000
 /* Rows a sweep may ask for at once (the commands' COUNT limit). */
 #define API_MAX_ROWS 10000000
 
@@ -102,8 +102,8 @@ static void put_row(double *row, const whirl_observables *o)
  * nu = 1/2, spin drag (a/L)^2 (ln(L/a) + 1/2). */
 static int rod_of(const whirl_api_problem *pb, whirl_rod_params *rp)
 {
-  if (pb->segments < 2 || pb->segments > 100000) {
-    WHIRL_FAIL(WHIRL_EINVAL, "segments: %d: need 2 <= N <= 100000", pb->segments);
+  if (pb->segments < 2 || pb->segments > WHIRL_MAX_SEGMENTS) {
+    WHIRL_FAIL(WHIRL_EINVAL, "segments: %d: need 2 <= N <= %d", pb->segments, WHIRL_MAX_SEGMENTS);
   }
   if (pb->twist != 0 && pb->twist != 1) {
     WHIRL_FAIL(WHIRL_EINVAL, "twist: %d: 0 or 1", pb->twist);
@@ -414,13 +414,13 @@ int whirl_api_run(const char *scene, const char *out, const char *const *sets, i
     WHIRL_FAIL(WHIRL_ENOMEM, "run: no memory for the scene");
   }
   int st = load_scene(sc, scene, sets, nsets);
-  if (st == WHIRL_OK && sc->model == WHIRL_MODEL_ROD && sc->segments > API_MAX_RUN_SEGMENTS) {
+  if (st == WHIRL_OK && sc->model == WHIRL_MODEL_ROD && sc->segments > WHIRL_MAX_SEGMENTS_RUN) {
     const whirl_scene_key *k = whirl_scene_find(sc, "rod.segments");
     st = whirl_error_set(WHIRL_EINVAL,
                          "%s:%d: rod.segments: N = %d is beyond double precision: the bending "
                          "stiffness has condition ~N^4 = %.2g (at most %d segments)",
                          k ? k->origin : sc->source, k ? k->line : 0, sc->segments,
-                         pow((double)sc->segments, 4), API_MAX_RUN_SEGMENTS);
+                         pow((double)sc->segments, 4), WHIRL_MAX_SEGMENTS_RUN);
   }
   if (st == WHIRL_OK && !force) {
     double mem, disk;
