@@ -26,6 +26,8 @@ typedef enum {
 } whirl_drive;
 
 #define WHIRL_SCENE_MAX_KEYS 64
+/* The largest scene file read (bytes). */
+#define WHIRL_SCENE_MAX_BYTES ((size_t)1 << 20)
 #define WHIRL_SCENE_MAX_SCHEDULE 32
 
 /* Where a key was given: for error messages about consistency. */
@@ -63,13 +65,14 @@ typedef struct {
   int source_lines;  /* lines in that file (0 = none loaded) */
   int nkeys;         /* keys given so far, in order */
   whirl_scene_key keys[WHIRL_SCENE_MAX_KEYS];
+  /* the text of the scene last loaded, as parsed ("" = none): what /scene
+   * stores, so that a file changed after loading is not read again.  Last,
+   * so that whirl_scene_init need not clear all of it. */
+  char text[WHIRL_SCENE_MAX_BYTES + 1];
 } whirl_scene;
 
 /* Defaults of docs/scenes.md (the seed's experiment), no key given yet. */
 void whirl_scene_init(whirl_scene *sc);
-
-/* The largest scene file read (bytes). */
-#define WHIRL_SCENE_MAX_BYTES ((size_t)1 << 20)
 
 /* Parse an INI file into sc (keys given override earlier ones).  The file
  * must be a regular file of at most WHIRL_SCENE_MAX_BYTES: anything else
@@ -77,8 +80,9 @@ void whirl_scene_init(whirl_scene *sc);
  * decided before reading a byte (a FIFO or a device never blocks it). */
 int whirl_scene_load(whirl_scene *sc, const char *path);
 
-/* The same from text in memory (len bytes; a NUL byte among them is an
- * error), named origin in messages: the stored scene of a run (resume). */
+/* The same from text in memory (len bytes, at most WHIRL_SCENE_MAX_BYTES;
+ * a NUL byte among them is an error), named origin in messages: the stored
+ * scene of a run (resume).  Either way the text is kept in sc->text. */
 int whirl_scene_load_text(whirl_scene *sc, const char *origin, const char *text, size_t len);
 
 /* Read a whole input file into *text (malloc'd, NUL-terminated, *len bytes):

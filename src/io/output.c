@@ -30,26 +30,6 @@ int whirl_output_root(whirl_h5 *h, const char *model, const char *command, int c
   return WHIRL_OK;
 }
 
-/* The whole scene file as text ("" if it cannot be read again). */
-static char *slurp(const char *path)
-{
-  FILE *f = path[0] ? fopen(path, "rb") : NULL;
-  char *buf = NULL;
-  long n = 0;
-  if (f != NULL && fseek(f, 0, SEEK_END) == 0 && (n = ftell(f)) >= 0 && n < (1L << 24) &&
-      fseek(f, 0, SEEK_SET) == 0) {
-    buf = malloc((size_t)n + 1);
-    if (buf != NULL) {
-      n = (long)fread(buf, 1, (size_t)n, f);
-      buf[n] = '\0';
-    }
-  }
-  if (f != NULL) {
-    fclose(f);
-  }
-  return buf;
-}
-
 typedef struct {
   const char *name;
   double value;
@@ -58,9 +38,8 @@ typedef struct {
 int whirl_output_scene(whirl_h5 *h, const whirl_scene *sc)
 {
   const whirl_params *p = &sc->phys;
-  char *text = slurp(sc->source);
-  int st = whirl_h5_attr_string(h, "/scene", "text", text ? text : "");
-  free(text);
+  /* the text as parsed, not the file read again (it may have changed since) */
+  int st = whirl_h5_attr_string(h, "/scene", "text", sc->text);
   if (st || (st = whirl_h5_attr_string(h, "/scene", "source", sc->source)) ||
       (st = whirl_h5_attr_string(h, "/scene", "overrides", sc->overrides))) {
     return st;

@@ -433,7 +433,8 @@ int whirl_scenei_assign(whirl_scene *sc, const char *section, const char *key, c
 
 void whirl_scene_init(whirl_scene *sc)
 {
-  memset(sc, 0, sizeof *sc);
+  memset(sc, 0, offsetof(whirl_scene, text)); /* text: 1 MiB, empty is enough */
+  sc->text[0] = '\0';
   whirl_params_default(&sc->phys);
   sc->model = WHIRL_MODEL_LINEAR;
   sc->drive = WHIRL_DRIVE_SPEED;

@@ -416,6 +416,9 @@ static int file_status(const scene_file *f, int ret)
 int whirl_scene_load_text(whirl_scene *sc, const char *origin, const char *text, size_t len)
 {
   scene_file f = {0};
+  if (len > WHIRL_SCENE_MAX_BYTES) {
+    WHIRL_FAIL(WHIRL_EINVAL, "%s: larger than %zu MiB", origin, WHIRL_SCENE_MAX_BYTES >> 20);
+  }
   f.sc = sc;
   f.at.origin = origin;
   f.text = text;
@@ -424,6 +427,8 @@ int whirl_scene_load_text(whirl_scene *sc, const char *origin, const char *text,
   if (st == WHIRL_OK) {
     snprintf(sc->source, sizeof sc->source, "%s", origin);
     sc->source_lines = f.at.line;
+    memcpy(sc->text, text, len); /* no NUL byte in it: checked by scene_reader */
+    sc->text[len] = '\0';
   }
   return st;
 }
