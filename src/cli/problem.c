@@ -4,6 +4,7 @@
 #include <math.h>
 #include <stddef.h>
 
+#include "whirl/limits.h"
 #include "whirl/params.h"
 
 void cli_problem_init(cli_problem *pb, cli_opt opts[CLI_PROBLEM_NOPTS], const char *sp_default)

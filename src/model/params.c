@@ -5,6 +5,7 @@
 #include <stdio.h>
 
 #include "whirl/error.h"
+#include "whirl/limits.h"
 
 void whirl_params_default(whirl_params *p)
 {
@@ -79,8 +80,8 @@ const char *whirl_params_check_deforms(double psi_deg, double ecc, char *why)
 
 const char *whirl_params_check_segments(int segments, char *why)
 {
-  if (segments < 2 || segments > 100000) {
-    snprintf(why, WHIRL_PARAMS_WHY, "%d: need 2 <= N <= 100000", segments);
+  if (segments < 2 || segments > WHIRL_MAX_SEGMENTS) {
+    snprintf(why, WHIRL_PARAMS_WHY, "%d: need 2 <= N <= %d", segments, WHIRL_MAX_SEGMENTS);
     return why;
   }
   return NULL;
