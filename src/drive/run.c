@@ -3,19 +3,12 @@
 
 #include <math.h>
 #include <stdlib.h>
-#include <time.h>
 
+#include "whirl/clock.h"
 #include "whirl/error.h"
 #include "whirl/h5.h"
 #include "whirl/linear.h"
 #include "whirl/output.h"
-
-static double now(void)
-{
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 int whirl_run_linear_state(const whirl_scene *sc, whirl_observables *obs, double *r)
 {
@@ -56,11 +49,11 @@ static int write_linear(const whirl_scene *sc, const char *out_path, const char 
 int whirl_run(const whirl_scene *sc, const char *out_path, const char *command,
               whirl_progress_fn progress, void *progress_ctx, whirl_run_result *res)
 {
-  const double t0 = now();
+  const double t0 = whirl_clock_now();
   *res = (whirl_run_result){0};
   if (sc->model == WHIRL_MODEL_ROD) {
     const int st = whirl_run_rod(sc, out_path, command, progress, progress_ctx, res);
-    res->wall_time = now() - t0;
+    res->wall_time = whirl_clock_now() - t0;
     return st;
   }
   const size_t n = (size_t)sc->frames * (size_t)sc->points * 3;
@@ -73,6 +66,6 @@ int whirl_run(const whirl_scene *sc, const char *out_path, const char *command,
     st = write_linear(sc, out_path, command, &res->obs, r);
   }
   free(r);
-  res->wall_time = now() - t0;
+  res->wall_time = whirl_clock_now() - t0;
   return st;
 }

@@ -6,10 +6,10 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
-#include <time.h>
 #include <unistd.h>
 
 #include "whirl/dynamics.h"
+#include "whirl/clock.h"
 #include "whirl/error.h"
 #include "whirl/h5.h"
 #include "whirl/outpath.h"
@@ -75,13 +75,6 @@ static void discard_xmf(frames *fr);
 /* one per-frame view of the XDMF file (a virtual dataset: its header, its
  * mapping and its two attributes; measured 440 B) */
 #define VIEW_BYTES 1024
-
-static double now(void)
-{
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 static int grow(double **p, size_t count)
 {
@@ -169,14 +162,14 @@ static int collect(void *ctx, const whirl_dyn_frame *f)
   fr->torque[k] = f->torque;
   fr->tilt[k] = fr->pin_mode ? whirl_rod_base_tilt(fr->rod, f->y) : 0;
   if (fr->h != NULL && (k == 0 || fr->n - (fr->flushed - fr->base) >= CKPT_FRAMES ||
-                        now() - fr->last_ckpt >= CKPT_WALL)) {
+                        whirl_clock_now() - fr->last_ckpt >= CKPT_WALL)) {
     if (checkpoint(fr) != WHIRL_OK) {
       fr->io_error = 1;
       return 1;
     }
   }
   if (fr->progress != NULL) {
-    const double done = f->t / fr->cfg->t_end, spent = now() - fr->wall0;
+    const double done = f->t / fr->cfg->t_end, spent = whirl_clock_now() - fr->wall0;
     if (fr->progress(fr->pctx, done, f->t * fr->tau, done > 0 ? spent * (1 - done) / done : 0)) {
       fr->stopped = 1;
       return 1;
@@ -352,7 +345,7 @@ static int checkpoint(frames *fr)
     return st;
   }
   discard_xmf(fr); /* the file under the final name is this run's now */
-  fr->last_ckpt = now();
+  fr->last_ckpt = whirl_clock_now();
   return WHIRL_OK;
 }
 
@@ -812,7 +805,7 @@ static int run_rod(const whirl_scene *sc, const char *out_path, const char *comm
   fr.has_twist = sc->twist;
   fr.progress = progress;
   fr.pctx = progress_ctx;
-  fr.wall0 = now();
+  fr.wall0 = whirl_clock_now();
   fr.torque_mode = cfg.drive == WHIRL_DYN_AXIAL_TORQUE;
   fr.pin_mode = cfg.drive == WHIRL_DYN_TRANSVERSE_TORQUE;
   fr.m = m;
@@ -844,7 +837,7 @@ static int run_rod(const whirl_scene *sc, const char *out_path, const char *comm
   }
   if (st == WHIRL_OK) {
     whirl_dyn_stats ds = {0};
-    fr.last_ckpt = now();
+    fr.last_ckpt = whirl_clock_now();
     st = whirl_dyn_integrate(rod, &cfg, &state, collect, &fr, &ds, &res->integrator);
     if (fr.oom) {
       st = whirl_error_set(WHIRL_ENOMEM, "run: no memory for frame %d", fr.n);
@@ -881,7 +874,7 @@ static int run_rod(const whirl_scene *sc, const char *out_path, const char *comm
   /* a finished run, and what an interrupted or failed one computed
    * (complete = 0), are closed cleanly; the checkpoints have kept them */
   if (fr.h != NULL) {
-    res->wall_time = now() - fr.wall0;
+    res->wall_time = whirl_clock_now() - fr.wall0;
     const int ok = st == WHIRL_OK;
     const int wst = close_rod(sc, out_path, &fr, res, ok);
     if (ok) { /* the first error wins: a failure to close follows the run's */
