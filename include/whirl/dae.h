@@ -60,7 +60,4 @@ void whirl_dae_get_stats(const whirl_dae *d, whirl_dae_stats *s);
 /* The first step IDA tries (instead of its own estimate from yp0). */
 int whirl_dae_set_init_step(whirl_dae *d, double h);
 
-/* Restart from a new state (after a kink in the equations). */
-int whirl_dae_reinit(whirl_dae *d, double t0, const double *y0, const double *yp0);
-
 #endif

@@ -87,7 +87,8 @@ void whirl_dyn_describe(const whirl_rod *rod, int i, char *buf, int cap);
 
 /* Consistent rates for state y (tensions in y are replaced): solves the
  * saddle-point system of whirl_rod_rate_residual; yp gets xdot, 0 for the
- * tensions. */
+ * tensions.  Called by whirl_dyn_integrate; public for tests/test_newton.c,
+ * which checks it on its own. */
 int whirl_dyn_consistent(whirl_rod *rod, double omega, double *y, double *yp);
 
 /* The output times: frame k at k interval for k < K, frame K at exactly

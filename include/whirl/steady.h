@@ -21,7 +21,6 @@ void whirl_steady_free(whirl_steady *st);
 /* The rod and the current state (size whirl_rod_size). */
 whirl_rod *whirl_steady_rod(whirl_steady *st);
 double *whirl_steady_state(whirl_steady *st);
-double whirl_steady_sp(const whirl_steady *st);
 
 /* Move the current state to Sp = sp, by Newton from the current state,
  * subdividing the way in ln Sp when a step fails (down to a ratio 1e-4 of

@@ -83,7 +83,6 @@ void whirl_steady_free(whirl_steady *st)
 
 whirl_rod *whirl_steady_rod(whirl_steady *st) { return st->rod; }
 double *whirl_steady_state(whirl_steady *st) { return st->y; }
-double whirl_steady_sp(const whirl_steady *st) { return st->sp; }
 whirl_newton_stats whirl_steady_stats(const whirl_steady *st) { return st->total; }
 whirl_newton_stats whirl_steady_last(const whirl_steady *st) { return st->last; }
 

@@ -266,14 +266,6 @@ int whirl_dae_set_init_step(whirl_dae *d, double h)
   return check(IDASetInitStep(d->ida, h), "IDASetInitStep");
 }
 
-int whirl_dae_reinit(whirl_dae *d, double t0, const double *y0, const double *yp0)
-{
-  const size_t n = (size_t)d->p.n;
-  memcpy(N_VGetArrayPointer(d->y), y0, n * sizeof *y0);
-  memcpy(N_VGetArrayPointer(d->yp), yp0, n * sizeof *yp0);
-  return check(IDAReInit(d->ida, t0, d->y, d->yp), "IDAReInit");
-}
-
 /* What failed, when, and where the largest weighted local error sits. */
 static int failure(whirl_dae *d, int flag)
 {
