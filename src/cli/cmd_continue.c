@@ -79,11 +79,7 @@ int whirl_cmd_continue(int argc, char **argv)
   pb.sp.parts = 2;
   opts[4].help = "Sperm numbers, MIN:MAX, traced from MIN to MAX";
   opts[4].arg = "MIN:MAX";
-  opts[CLI_PROBLEM_NOPTS] = (cli_opt){"--segments", "N", "-", "100", "segments of the discrete rod",
-                                      OPT_INT, &segments, 0};
-  opts[CLI_PROBLEM_NOPTS + 1] =
-      (cli_opt){"--no-twist", NULL, "-", "", "pure bending elastica: no twist, no spin drag",
-                OPT_FLAG, &no_twist, 0};
+  cli_problem_rod_opts(opts + CLI_PROBLEM_NOPTS, &segments, &no_twist);
   opts[CLI_PROBLEM_NOPTS + 2] = (cli_opt){"--linear", NULL, "-", "",
                                           "the linear model instead, same columns", OPT_FLAG,
                                           &linear, 0};

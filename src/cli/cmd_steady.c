@@ -85,11 +85,7 @@ int whirl_cmd_steady(int argc, char **argv)
   cli_range txy = {0, 0, 0, 0};
   cli_opt opts[CLI_PROBLEM_NOPTS + 4];
   cli_problem_init(&pb, opts, "0.1:1e4:50");
-  opts[CLI_PROBLEM_NOPTS] = (cli_opt){"--segments", "N", "-", "100",
-                                      "segments of the discrete rod", OPT_INT, &segments, 0};
-  opts[CLI_PROBLEM_NOPTS + 1] =
-      (cli_opt){"--no-twist", NULL, "-", "", "pure bending elastica: no twist, no rotational drag",
-                OPT_FLAG, &no_twist, 0};
+  cli_problem_rod_opts(opts + CLI_PROBLEM_NOPTS, &segments, &no_twist);
   opts[CLI_PROBLEM_NOPTS + 2] =
       (cli_opt){"--actuation", "speed|A", "-", "speed",
                 "A: a pin driven by two transverse torques, of the amplitude Txy the linear model "

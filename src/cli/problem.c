@@ -62,3 +62,11 @@ int cli_problem_rod(const cli_spec *spec, const cli_problem *pb, int segments, i
                            2.0 / 3.0, (g + 0.5) / (pb->slenderness * pb->slenderness)};
   return 0;
 }
+
+void cli_problem_rod_opts(cli_opt opts[CLI_PROBLEM_ROD_NOPTS], int *segments, int *no_twist)
+{
+  opts[0] = (cli_opt){"--segments", "N", "-", "100", "segments of the discrete rod", OPT_INT,
+                      segments, 0};
+  opts[1] = (cli_opt){"--no-twist", NULL, "-", "",
+                      "pure bending elastica: no twist, no rotational drag", OPT_FLAG, no_twist, 0};
+}

@@ -29,4 +29,10 @@ int cli_problem_check(const cli_spec *spec, cli_problem *pb);
 int cli_problem_rod(const cli_spec *spec, const cli_problem *pb, int segments, int twist,
                     whirl_rod_params *rp);
 
+/* The rod's options of steady and continue, into opts[0..1]: --segments N
+ * (default 100; checked by cli_problem_rod) and --no-twist (docs/conventions.md:
+ * a pure bending elastica, no rotational drag). */
+enum { CLI_PROBLEM_ROD_NOPTS = 2 };
+void cli_problem_rod_opts(cli_opt opts[CLI_PROBLEM_ROD_NOPTS], int *segments, int *no_twist);
+
 #endif
