@@ -37,7 +37,7 @@ int whirl_run(const whirl_scene *sc, const char *out_path, const char *command,
               whirl_progress_fn progress, void *progress_ctx, whirl_run_result *res);
 
 /* Continue the rod run stored in out_path from its last checkpoint, with
- * the scene it was run with (the caller reads it back from /scene): frames
+ * the scene it was run with (whirl_series_scene reads it back): frames
  * appended to the file, complete = 1 at the end.  The integrator restarts
  * from the checkpoint's (y, yp) as they are (no consistent initialisation
  * that could fail).  A finished file (complete = 1) is not touched: its
@@ -45,8 +45,9 @@ int whirl_run(const whirl_scene *sc, const char *out_path, const char *command,
 int whirl_run_resume(const whirl_scene *sc, const char *out_path, const char *command,
                      whirl_progress_fn progress, void *progress_ctx, whirl_run_result *res);
 
-/* Rod runs: the time integration, frames collected in memory and written to
- * out_path at the end (docs/output.md, /series). */
+/* Rod runs: the time integration, each frame appended to out_path's /series
+ * as the run goes, with a checkpoint at least every 50 frames or 2 s of wall
+ * time (docs/output.md; the file's layout: whirl/series.h). */
 int whirl_run_rod(const whirl_scene *sc, const char *out_path, const char *command,
                   whirl_progress_fn progress, void *progress_ctx, whirl_run_result *res);
 

@@ -14,10 +14,10 @@
 #include "cli/commands.h"
 #include "cli/opts.h"
 #include "whirl/error.h"
-#include "whirl/h5.h"
 #include "whirl/outpath.h"
 #include "whirl/run.h"
 #include "whirl/scene.h"
+#include "whirl/series.h"
 #include "whirl/tsv.h"
 
 typedef struct {
@@ -81,8 +81,6 @@ static int progress(void *ctx, double fraction, double t, double eta)
   return 0;
 }
 
-static int progress(void *ctx, double fraction, double t, double eta);
-static int scene_of(const char *h5, whirl_scene *sc, const cli_list *sets);
 
 static int do_resume(const cli_spec *spec, const char *h5, const cli_list *sets, int force)
 {
@@ -98,7 +96,7 @@ static int do_resume(const cli_spec *spec, const char *h5, const cli_list *sets,
     fprintf(stderr, "whirl run: %s\n", whirl_error_message());
     return whirl_status_exit_code(st);
   }
-  if ((st = scene_of(h5, &sc, sets)) != WHIRL_OK) {
+  if ((st = whirl_series_scene(h5, &sc, sets->item, sets->n)) != WHIRL_OK) {
     whirl_outpath_release(h5);
     fprintf(stderr, "whirl run: %s\n", whirl_error_message());
     return whirl_status_exit_code(st);
@@ -166,42 +164,6 @@ static int load(whirl_scene *sc, const char *path, const cli_list *sets)
     }
   }
   return whirl_scene_finish(sc);
-}
-
-/* The scene a run was made with, from its file: the text of /scene, the
- * overrides recorded beside it, then those given now. */
-static int scene_of(const char *h5, whirl_scene *sc, const cli_list *sets)
-{
-  enum { CAP = 1 << 20 };
-  char *text = malloc(CAP), src[256], ovr[2048];
-  if (text == NULL) {
-    return whirl_error_set(WHIRL_ENOMEM, "resume: no memory");
-  }
-  int st = whirl_h5_read_attr_string(h5, "/scene", "text", text, CAP);
-  if (st == WHIRL_OK) {
-    st = whirl_h5_read_attr_string(h5, "/scene", "source", src, sizeof src);
-  }
-  if (st == WHIRL_OK && whirl_h5_read_attr_string(h5, "/scene", "overrides", ovr, sizeof ovr)) {
-    ovr[0] = '\0'; /* optional */
-    whirl_error_clear();
-  }
-  if (st != WHIRL_OK) {
-    free(text);
-    return whirl_error_cause(WHIRL_EINVAL, "%s: not a whirl rod run to resume", h5);
-  }
-  /* parsed from memory: no temporary file (one in /tmp could be a planted link) */
-  whirl_scene_init(sc);
-  st = whirl_scene_load_text(sc, src[0] ? src : "(stored scene)", text, strlen(text));
-  free(text);
-  snprintf(sc->source, sizeof sc->source, "%s", src);
-  int k = 0;
-  for (char *line = strtok(ovr, "\n"); st == WHIRL_OK && line != NULL; line = strtok(NULL, "\n")) {
-    st = whirl_scene_set(sc, line, "--set (stored)", ++k);
-  }
-  for (int i = 0; st == WHIRL_OK && i < sets->n; i++) {
-    st = whirl_scene_set(sc, sets->item[i], "--set", i + 1);
-  }
-  return st == WHIRL_OK ? whirl_scene_finish(sc) : st;
 }
 
 int whirl_cmd_run(int argc, char **argv)
