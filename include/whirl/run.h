@@ -6,6 +6,7 @@
 #ifndef WHIRL_RUN_H
 #define WHIRL_RUN_H
 
+#include "whirl/linear.h"
 #include "whirl/observables.h"
 #include "whirl/scene.h"
 
@@ -54,5 +55,11 @@ int whirl_run_rod(const whirl_scene *sc, const char *out_path, const char *comma
 /* The linear model's steady state for a scene: observables, and the shape
  * over one period into r (frames x points x 3) if r != NULL. */
 int whirl_run_linear_state(const whirl_scene *sc, whirl_observables *obs, double *r);
+
+/* The HDF5 file of a linear shape without a scene (whirl linear --shape,
+ * docs/output.md): root, the dimensionless /params of lin and ratio, its
+ * /observables, /shape r (frames x points x 3), and the XDMF file beside. */
+int whirl_run_linear_shape(const char *out_path, const char *command, const whirl_linear *lin,
+                           double ratio, int frames, int points, const double *r);
 
 #endif

@@ -13,12 +13,10 @@
 #include "cli/commands.h"
 #include "cli/problem.h"
 #include "whirl/error.h"
-#include "whirl/h5.h"
 #include "whirl/linear.h"
 #include "whirl/outpath.h"
-#include "whirl/output.h"
+#include "whirl/run.h"
 #include "whirl/tsv.h"
-#include "whirl/xdmf.h"
 
 typedef struct {
   cli_problem pb;
@@ -81,25 +79,6 @@ static int do_cusp(const linear_args *a)
   return 0;
 }
 
-static int write_shape(const linear_args *a, const whirl_linear *lin, const double *r)
-{
-  whirl_observables o;
-  whirl_h5 *h;
-  whirl_linear_observables(lin, a->pb.ratio, &o);
-  int st = whirl_h5_create(&h, a->out);
-  if (st == WHIRL_OK) {
-    if ((st = whirl_output_root(h, "linear", whirl_cli_command_line(), 1)) ||
-        (st = whirl_output_params_dimensionless(h, lin->sp, lin->psi, lin->ecc, a->pb.ratio)) ||
-        (st = whirl_output_observables(h, &o, NULL)) ||
-        (st = whirl_output_shape(h, a->frames, a->points, r))) {
-      whirl_h5_abort(h);
-    } else if ((st = whirl_h5_commit(h)) == WHIRL_OK) {
-      st = whirl_xdmf_shape_write(a->out, a->frames, a->points);
-    }
-  }
-  return st;
-}
-
 /* Bytes a shape request needs: the positions in memory (3 doubles a
  * point), and what it writes: the same doubles in the HDF5 file plus its
  * fixed part (under 64 KiB), or on stdout a TSV row of five %.12g numbers
@@ -145,7 +124,8 @@ static int do_shape(const linear_args *a)
   }
   whirl_linear_shape(&lin, 1, a->frames, a->points, r);
   if (a->out != NULL) {
-    st = write_shape(a, &lin, r);
+    st = whirl_run_linear_shape(a->out, whirl_cli_command_line(), &lin, a->pb.ratio, a->frames,
+                                a->points, r);
     free(r);
     whirl_outpath_release(a->out);
     if (st != WHIRL_OK) {

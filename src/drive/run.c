@@ -1,4 +1,5 @@
-/* run.c: run a scene with the model it names and write its HDF5 file. */
+/* run.c: run a scene with the model it names; the linear model's run and
+ * its HDF5 file (the rod's: run_rod.c). */
 #include "whirl/run.h"
 
 #include <math.h>
@@ -9,6 +10,7 @@
 #include "whirl/h5.h"
 #include "whirl/linear.h"
 #include "whirl/output.h"
+#include "whirl/xdmf.h"
 
 int whirl_run_linear_state(const whirl_scene *sc, whirl_observables *obs, double *r)
 {
@@ -29,21 +31,37 @@ int whirl_run_linear_state(const whirl_scene *sc, whirl_observables *obs, double
   return WHIRL_OK;
 }
 
-static int write_linear(const whirl_scene *sc, const char *out_path, const char *command,
-                        const whirl_observables *obs, const double *r)
+/* The linear model's file (docs/output.md): root, the parameters (the
+ * scene's /scene and /params when sc != NULL, else the dimensionless ones
+ * of lin and ratio), the observables obs (with SI values for a scene) and
+ * the shape r. */
+static int write_linear(const char *out_path, const char *command, const whirl_scene *sc,
+                        const whirl_linear *lin, double ratio, const whirl_observables *obs,
+                        int frames, int points, const double *r)
 {
   whirl_h5 *h;
   int st = whirl_h5_create(&h, out_path);
   if (st != WHIRL_OK) {
     return st;
   }
-  if ((st = whirl_output_root(h, "linear", command, 1)) || (st = whirl_output_scene(h, sc)) ||
-      (st = whirl_output_observables(h, obs, &sc->phys)) ||
-      (st = whirl_output_shape(h, sc->frames, sc->points, r))) {
+  if ((st = whirl_output_root(h, "linear", command, 1)) ||
+      (st = sc != NULL ? whirl_output_scene(h, sc)
+                       : whirl_output_params_dimensionless(h, lin->sp, lin->psi, lin->ecc, ratio)) ||
+      (st = whirl_output_observables(h, obs, sc != NULL ? &sc->phys : NULL)) ||
+      (st = whirl_output_shape(h, frames, points, r))) {
     whirl_h5_abort(h);
     return st;
   }
   return whirl_h5_commit(h);
+}
+
+int whirl_run_linear_shape(const char *out_path, const char *command, const whirl_linear *lin,
+                           double ratio, int frames, int points, const double *r)
+{
+  whirl_observables o;
+  whirl_linear_observables(lin, ratio, &o);
+  const int st = write_linear(out_path, command, NULL, lin, ratio, &o, frames, points, r);
+  return st == WHIRL_OK ? whirl_xdmf_shape_write(out_path, frames, points) : st;
 }
 
 int whirl_run(const whirl_scene *sc, const char *out_path, const char *command,
@@ -63,7 +81,7 @@ int whirl_run(const whirl_scene *sc, const char *out_path, const char *command,
   }
   int st = whirl_run_linear_state(sc, &res->obs, r);
   if (st == WHIRL_OK && out_path != NULL) {
-    st = write_linear(sc, out_path, command, &res->obs, r);
+    st = write_linear(out_path, command, sc, NULL, 0, &res->obs, sc->frames, sc->points, r);
   }
   free(r);
   res->wall_time = whirl_clock_now() - t0;
