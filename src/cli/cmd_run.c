@@ -166,6 +166,53 @@ static int load(whirl_scene *sc, const char *path, const cli_list *sets)
   return whirl_scene_finish(sc);
 }
 
+/* The run's size: segments within double precision's reach (rod), memory
+ * and disk within the limits unless force; 0, or 2 with the message printed. */
+static int check_size(const whirl_scene *sc, int no_output, int force)
+{
+  if (sc->model == WHIRL_MODEL_ROD && sc->segments > MAX_SEGMENTS) {
+    const whirl_scene_key *k = whirl_scene_find(sc, "rod.segments");
+    fprintf(stderr,
+            "%s:%d: rod.segments: N = %d is beyond double precision for a run: the residual's "
+            "rounding floor (~eps N^4 = %.2g) stalls the integrator's Newton iteration at "
+            "t = 0 (measured: from 6000 segments; at most %d)\n",
+            k ? k->origin : sc->source, k ? k->line : 0, sc->segments,
+            DBL_EPSILON * pow((double)sc->segments, 4), MAX_SEGMENTS);
+    return 2;
+  }
+  double mem, disk;
+  whirl_run_estimate(sc, &mem, &disk);
+  if (!force && (mem > LIMIT_MEMORY || (!no_output && disk > LIMIT_DISK))) {
+    fprintf(stderr,
+            "%s: this run needs about %.3g GiB of memory and writes about %.3g GiB; "
+            "refused (limits 8 and 16 GiB: --force to run anyway)\n",
+            sc->source, mem / (1024.0 * 1024 * 1024), disk / (1024.0 * 1024 * 1024));
+    return 2;
+  }
+  return 0;
+}
+
+/* The observables as TSV on stdout; the run's log on stderr (out: NULL
+ * without a file). */
+static void print_result(const whirl_scene *sc, const whirl_run_result *res, const char *out)
+{
+  whirl_tsv_observables_header(stdout, NULL);
+  whirl_tsv_observables_row(stdout, &res->obs, NULL, 0);
+  if (sc->model == WHIRL_MODEL_ROD) {
+    fprintf(stderr,
+            "t_final=%.6g\nsteady=%d\nframes=%d\nsteps=%ld\nresidual_evals=%ld\n"
+            "jacobian_evals=%ld\nnonlinear_failures=%ld\nerror_test_failures=%ld\n"
+            "max_drift=%.3g\n",
+            res->t_final, res->steady, res->frames, res->steps, res->residual_evals,
+            res->jacobian_evals, res->nonlinear_failures, res->error_test_failures,
+            res->max_drift);
+  }
+  if (out != NULL) {
+    fprintf(stderr, "output=%s\n", out);
+  }
+  fprintf(stderr, "wall_time=%.3g\n", res->wall_time);
+}
+
 int whirl_cmd_run(int argc, char **argv)
 {
   const char *out = NULL, *resume = NULL;
@@ -215,24 +262,8 @@ int whirl_cmd_run(int argc, char **argv)
             out ? out : sc.file, WHIRL_OUTPATH_MAX);
     return 2;
   }
-  if (sc.model == WHIRL_MODEL_ROD && sc.segments > MAX_SEGMENTS) {
-    const whirl_scene_key *k = whirl_scene_find(&sc, "rod.segments");
-    fprintf(stderr,
-            "%s:%d: rod.segments: N = %d is beyond double precision for a run: the residual's "
-            "rounding floor (~eps N^4 = %.2g) stalls the integrator's Newton iteration at "
-            "t = 0 (measured: from 6000 segments; at most %d)\n",
-            k ? k->origin : sc.source, k ? k->line : 0, sc.segments,
-            DBL_EPSILON * pow((double)sc.segments, 4), MAX_SEGMENTS);
-    return 2;
-  }
-  double mem, disk;
-  whirl_run_estimate(&sc, &mem, &disk);
-  if (!force && (mem > LIMIT_MEMORY || (!no_output && disk > LIMIT_DISK))) {
-    fprintf(stderr,
-            "%s: this run needs about %.3g GiB of memory and writes about %.3g GiB; "
-            "refused (limits 8 and 16 GiB: --force to run anyway)\n",
-            sc.source, mem / (1024.0 * 1024 * 1024), disk / (1024.0 * 1024 * 1024));
-    return 2;
+  if ((st = check_size(&sc, no_output, force)) != 0) {
+    return st;
   }
   const unsigned flags =
       (sc.model == WHIRL_MODEL_ROD ? WHIRL_OUTPATH_XMF : 0u) | (force ? WHIRL_OUTPATH_FORCE : 0u);
@@ -263,19 +294,6 @@ int whirl_cmd_run(int argc, char **argv)
   if (ps.tty && sc.model == WHIRL_MODEL_ROD) {
     fputc('\n', stderr);
   }
-  whirl_tsv_observables_header(stdout, NULL);
-  whirl_tsv_observables_row(stdout, &res.obs, NULL, 0);
-  if (sc.model == WHIRL_MODEL_ROD) {
-    fprintf(stderr,
-            "t_final=%.6g\nsteady=%d\nframes=%d\nsteps=%ld\nresidual_evals=%ld\n"
-            "jacobian_evals=%ld\nnonlinear_failures=%ld\nerror_test_failures=%ld\n"
-            "max_drift=%.3g\n",
-            res.t_final, res.steady, res.frames, res.steps, res.residual_evals,
-            res.jacobian_evals, res.nonlinear_failures, res.error_test_failures, res.max_drift);
-  }
-  if (!no_output) {
-    fprintf(stderr, "output=%s\n", path);
-  }
-  fprintf(stderr, "wall_time=%.3g\n", res.wall_time);
+  print_result(&sc, &res, no_output ? NULL : path);
   return 0;
 }
