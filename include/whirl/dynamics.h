@@ -77,9 +77,10 @@ double whirl_dyn_angle(const whirl_dyn_config *c, double t);
 double whirl_dyn_unsteadiness(const whirl_rod *rod, double omega, const double *y,
                               const double *yp);
 
-/* The schedule's next point after t that lies before c->t_end, or t_end:
- * where the equations have a kink and the integrator must stop. */
-double whirl_dyn_next_stop(const whirl_dyn_config *c, double t);
+/* IDA from *t to exactly tout, stopping at each point of the schedule on
+ * the way (where the equations have a kink); *t, y, yp: the state reached. */
+int whirl_dyn_advance(whirl_dae *dae, const whirl_dyn_config *c, double tout, double *t,
+                      double *y, double *yp);
 
 /* Unknown i of the rod as a place on it ("node 3 of 40 (s = 0.075 L), z"),
  * for failure messages. */

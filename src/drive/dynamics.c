@@ -211,8 +211,9 @@ double whirl_dyn_unsteadiness(const whirl_rod *rod, double omega, const double *
   return vmax > 0 ? xdmax / vmax : xdmax;
 }
 
-/* The next kink of the schedule after t (or t_end). */
-double whirl_dyn_next_stop(const whirl_dyn_config *c, double t)
+/* The schedule's next point after t that lies before c->t_end, or t_end:
+ * where the equations have a kink and the integrator must stop. */
+static double next_stop(const whirl_dyn_config *c, double t)
 {
   for (int k = 0; k < c->nsched; k++) {
     if (c->sched_t[k] > t * (1 + 1e-14) && c->sched_t[k] < c->t_end) {
@@ -297,15 +298,21 @@ typedef struct {
   double t;
 } speed_ida;
 
+int whirl_dyn_advance(whirl_dae *dae, const whirl_dyn_config *c, double tout, double *t,
+                      double *y, double *yp)
+{
+  int st = WHIRL_OK;
+  while (st == WHIRL_OK && *t < tout * (1 - 1e-14)) {
+    /* stop exactly at tout: an interpolated state misses the constraints */
+    st = whirl_dae_advance(dae, tout, fmin(tout, next_stop(c, *t)), t, y, yp);
+  }
+  return st;
+}
+
 static int speed_advance(void *self, double tout, double *t)
 {
   speed_ida *w = self;
-  int st = WHIRL_OK;
-  while (st == WHIRL_OK && w->t < tout * (1 - 1e-14)) {
-    /* stop exactly at tout: an interpolated state misses the constraints */
-    st = whirl_dae_advance(w->dae, tout, fmin(tout, whirl_dyn_next_stop(w->dc.c, w->t)), &w->t,
-                           w->y, w->yp);
-  }
+  const int st = whirl_dyn_advance(w->dae, w->dc.c, tout, &w->t, w->y, w->yp);
   *t = w->t;
   return st;
 }

@@ -378,9 +378,8 @@ static int tida_advance(void *self, double tout, double *t)
 {
   torque_ida *w = self;
   int st = w->dae == NULL ? tida_start(w) : WHIRL_OK;
-  while (st == WHIRL_OK && w->t < tout * (1 - 1e-14)) {
-    st = whirl_dae_advance(w->dae, tout, fmin(tout, whirl_dyn_next_stop(w->d.c, w->t)), &w->t,
-                           w->yy, w->yp);
+  if (st == WHIRL_OK) {
+    st = whirl_dyn_advance(w->dae, w->d.c, tout, &w->t, w->yy, w->yp);
   }
   *t = w->t;
   return st;
