@@ -90,11 +90,8 @@ int whirl_cmd_continue(int argc, char **argv)
                    "folds of Tz(Sp); columns Sp Fz Tz Txy delta dtheta stable (stable: 1 if\n"
                    "linearly stable under a constant axial torque, actuation B).",
                    opts, CLI_PROBLEM_NOPTS + 4, 0, 0, {0}};
-  int st = cli_parse(&spec, argc, argv);
-  if (st != 0) {
-    return st == 1 ? 0 : 2;
-  }
-  if ((st = cli_problem_check(&spec, &pb)) != 0) {
+  int st = cli_problem_parse(&spec, &pb, argc, argv);
+  if (st >= 0) {
     return st;
   }
   if (pb.sp.parts == 3) {

@@ -182,11 +182,8 @@ int whirl_cmd_linear(int argc, char **argv)
                    "steady rotation.\nPrints Sp, Fz, Tz, Txy, delta, dtheta (docs/conventions.md "
                    "normalisation) as TSV.",
                    opts, CLI_PROBLEM_NOPTS + 7, 0, 0, {0}};
-  int st = cli_parse(&spec, argc, argv);
-  if (st != 0) {
-    return st == 1 ? 0 : 2;
-  }
-  if ((st = cli_problem_check(&spec, &a.pb)) != 0) {
+  int st = cli_problem_parse(&spec, &a.pb, argc, argv);
+  if (st >= 0) {
     return st;
   }
   if (a.shape + a.folds + a.cusp > 1) {

@@ -103,11 +103,8 @@ int whirl_cmd_steady(int argc, char **argv)
                    "frame turning with the clamp).  Prints Sp, Fz, Tz, Txy, delta, dtheta as TSV,\n"
                    "normalised as in docs/conventions.md, walking Sp upward.",
                    opts, CLI_PROBLEM_NOPTS + 4, 0, 0, {0}};
-  int st = cli_parse(&spec, argc, argv);
-  if (st != 0) {
-    return st == 1 ? 0 : 2;
-  }
-  if ((st = cli_problem_check(&spec, &pb)) != 0) {
+  int st = cli_problem_parse(&spec, &pb, argc, argv);
+  if (st >= 0) {
     return st;
   }
   whirl_rod_params rp;

@@ -70,3 +70,13 @@ void cli_problem_rod_opts(cli_opt opts[CLI_PROBLEM_ROD_NOPTS], int *segments, in
   opts[1] = (cli_opt){"--no-twist", NULL, "-", "",
                       "pure bending elastica: no twist, no rotational drag", OPT_FLAG, no_twist, 0};
 }
+
+int cli_problem_parse(cli_spec *spec, cli_problem *pb, int argc, char **argv)
+{
+  const int st = cli_parse(spec, argc, argv);
+  if (st != 0) {
+    return st == 1 ? 0 : 2;
+  }
+  const int bad = cli_problem_check(spec, pb);
+  return bad != 0 ? bad : -1;
+}

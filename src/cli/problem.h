@@ -35,4 +35,8 @@ int cli_problem_rod(const cli_spec *spec, const cli_problem *pb, int segments, i
 enum { CLI_PROBLEM_ROD_NOPTS = 2 };
 void cli_problem_rod_opts(cli_opt opts[CLI_PROBLEM_ROD_NOPTS], int *segments, int *no_twist);
 
+/* cli_parse, then cli_problem_check: -1 to go on, else the command's exit
+ * status (0 after --help, 2 for bad input with its message printed). */
+int cli_problem_parse(cli_spec *spec, cli_problem *pb, int argc, char **argv);
+
 #endif
