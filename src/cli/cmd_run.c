@@ -82,6 +82,14 @@ static int progress(void *ctx, double fraction, double t, double eta)
 }
 
 
+/* A run that failed or was stopped: its message, and the exit status (130
+ * or 143 after SIGINT or SIGTERM). */
+static int run_failed(int st)
+{
+  fprintf(stderr, "whirl run: %s\n", whirl_error_message());
+  return st == WHIRL_EINTR ? (caught == SIGTERM ? 143 : 130) : whirl_status_exit_code(st);
+}
+
 static int do_resume(const cli_spec *spec, const char *h5, const cli_list *sets, int force)
 {
   whirl_scene sc;
@@ -111,8 +119,7 @@ static int do_resume(const cli_spec *spec, const char *h5, const cli_list *sets,
     fputc('\n', stderr);
   }
   if (st != WHIRL_OK) {
-    fprintf(stderr, "whirl run: %s\n", whirl_error_message());
-    return st == WHIRL_EINTR ? (caught == SIGTERM ? 143 : 130) : whirl_status_exit_code(st);
+    return run_failed(st);
   }
   if (res.already_complete) {
     fprintf(stderr, "whirl run: %s is complete (complete = 1): nothing to resume, left as it is\n",
@@ -284,12 +291,7 @@ int whirl_cmd_run(int argc, char **argv)
     if (ps.tty) {
       fputc('\n', stderr);
     }
-    if (st == WHIRL_EINTR) {
-      fprintf(stderr, "whirl run: %s\n", whirl_error_message());
-      return caught == SIGTERM ? 143 : 130;
-    }
-    fprintf(stderr, "whirl run: %s\n", whirl_error_message());
-    return whirl_status_exit_code(st);
+    return run_failed(st);
   }
   if (ps.tty && sc.model == WHIRL_MODEL_ROD) {
     fputc('\n', stderr);
