@@ -14,11 +14,11 @@
 #include "cli/commands.h"
 #include "cli/opts.h"
 #include "whirl/error.h"
-#include "whirl/h5.h"
 #include "whirl/limits.h"
 #include "whirl/outpath.h"
 #include "whirl/run.h"
 #include "whirl/scene.h"
+#include "whirl/series.h"
 #include "whirl/tsv.h"
 
 typedef struct {
@@ -77,8 +77,14 @@ static int progress(void *ctx, double fraction, double t, double eta)
   return 0;
 }
 
-static int progress(void *ctx, double fraction, double t, double eta);
-static int scene_of(const char *h5, whirl_scene *sc, const cli_list *sets);
+
+/* A run that failed or was stopped: its message, and the exit status (130
+ * or 143 after SIGINT or SIGTERM). */
+static int run_failed(int st)
+{
+  fprintf(stderr, "whirl run: %s\n", whirl_error_message());
+  return st == WHIRL_EINTR ? (caught == SIGTERM ? 143 : 130) : whirl_status_exit_code(st);
+}
 
 static int do_resume(const cli_spec *spec, const char *h5, const cli_list *sets, int force)
 {
@@ -94,7 +100,7 @@ static int do_resume(const cli_spec *spec, const char *h5, const cli_list *sets,
     fprintf(stderr, "whirl run: %s\n", whirl_error_message());
     return whirl_status_exit_code(st);
   }
-  if ((st = scene_of(h5, &sc, sets)) != WHIRL_OK) {
+  if ((st = whirl_series_scene(h5, &sc, sets->item, sets->n)) != WHIRL_OK) {
     whirl_outpath_release(h5);
     fprintf(stderr, "whirl run: %s\n", whirl_error_message());
     return whirl_status_exit_code(st);
@@ -109,8 +115,7 @@ static int do_resume(const cli_spec *spec, const char *h5, const cli_list *sets,
     fputc('\n', stderr);
   }
   if (st != WHIRL_OK) {
-    fprintf(stderr, "whirl run: %s\n", whirl_error_message());
-    return st == WHIRL_EINTR ? (caught == SIGTERM ? 143 : 130) : whirl_status_exit_code(st);
+    return run_failed(st);
   }
   if (res.already_complete) {
     fprintf(stderr, "whirl run: %s is complete (complete = 1): nothing to resume, left as it is\n",
@@ -164,40 +169,51 @@ static int load(whirl_scene *sc, const char *path, const cli_list *sets)
   return whirl_scene_finish(sc);
 }
 
-/* The scene a run was made with, from its file: the text of /scene, the
- * overrides recorded beside it, then those given now. */
-static int scene_of(const char *h5, whirl_scene *sc, const cli_list *sets)
+/* The run's size: segments within double precision's reach (rod), memory
+ * and disk within the limits unless force; 0, or 2 with the message printed. */
+static int check_size(const whirl_scene *sc, int no_output, int force)
 {
-  enum { CAP = 1 << 20 };
-  char *text = malloc(CAP), src[256], ovr[2048];
-  if (text == NULL) {
-    return whirl_error_set(WHIRL_ENOMEM, "resume: no memory");
+  if (sc->model == WHIRL_MODEL_ROD && sc->segments > WHIRL_MAX_SEGMENTS_RUN) {
+    const whirl_scene_key *k = whirl_scene_find(sc, "rod.segments");
+    fprintf(stderr,
+            "%s:%d: rod.segments: N = %d is beyond double precision for a run: the residual's "
+            "rounding floor (~eps N^4 = %.2g) stalls the integrator's Newton iteration at "
+            "t = 0 (measured: from 6000 segments; at most %d)\n",
+            k ? k->origin : sc->source, k ? k->line : 0, sc->segments,
+            DBL_EPSILON * pow((double)sc->segments, 4), WHIRL_MAX_SEGMENTS_RUN);
+    return 2;
   }
-  int st = whirl_h5_read_attr_string(h5, "/scene", "text", text, CAP);
-  if (st == WHIRL_OK) {
-    st = whirl_h5_read_attr_string(h5, "/scene", "source", src, sizeof src);
+  double mem, disk;
+  whirl_run_estimate(sc, &mem, &disk);
+  if (!force && (mem > LIMIT_MEMORY || (!no_output && disk > LIMIT_DISK))) {
+    fprintf(stderr,
+            "%s: this run needs about %.3g GiB of memory and writes about %.3g GiB; "
+            "refused (limits 8 and 16 GiB: --force to run anyway)\n",
+            sc->source, mem / (1024.0 * 1024 * 1024), disk / (1024.0 * 1024 * 1024));
+    return 2;
   }
-  if (st == WHIRL_OK && whirl_h5_read_attr_string(h5, "/scene", "overrides", ovr, sizeof ovr)) {
-    ovr[0] = '\0'; /* optional */
-    whirl_error_clear();
+  return 0;
+}
+
+/* The observables as TSV on stdout; the run's log on stderr (out: NULL
+ * without a file). */
+static void print_result(const whirl_scene *sc, const whirl_run_result *res, const char *out)
+{
+  whirl_tsv_observables_header(stdout, NULL);
+  whirl_tsv_observables_row(stdout, &res->obs, NULL, 0);
+  if (sc->model == WHIRL_MODEL_ROD) {
+    fprintf(stderr,
+            "t_final=%.6g\nsteady=%d\nframes=%d\nsteps=%ld\nresidual_evals=%ld\n"
+            "jacobian_evals=%ld\nnonlinear_failures=%ld\nerror_test_failures=%ld\n"
+            "max_drift=%.3g\n",
+            res->t_final, res->steady, res->frames, res->steps, res->residual_evals,
+            res->jacobian_evals, res->nonlinear_failures, res->error_test_failures,
+            res->max_drift);
   }
-  if (st != WHIRL_OK) {
-    free(text);
-    return whirl_error_cause(WHIRL_EINVAL, "%s: not a whirl rod run to resume", h5);
+  if (out != NULL) {
+    fprintf(stderr, "output=%s\n", out);
   }
-  /* parsed from memory: no temporary file (one in /tmp could be a planted link) */
-  whirl_scene_init(sc);
-  st = whirl_scene_load_text(sc, src[0] ? src : "(stored scene)", text, strlen(text));
-  free(text);
-  snprintf(sc->source, sizeof sc->source, "%s", src);
-  int k = 0;
-  for (char *line = strtok(ovr, "\n"); st == WHIRL_OK && line != NULL; line = strtok(NULL, "\n")) {
-    st = whirl_scene_set(sc, line, "--set (stored)", ++k);
-  }
-  for (int i = 0; st == WHIRL_OK && i < sets->n; i++) {
-    st = whirl_scene_set(sc, sets->item[i], "--set", i + 1);
-  }
-  return st == WHIRL_OK ? whirl_scene_finish(sc) : st;
+  fprintf(stderr, "wall_time=%.3g\n", res->wall_time);
 }
 
 int whirl_cmd_run(int argc, char **argv)
@@ -249,24 +265,8 @@ int whirl_cmd_run(int argc, char **argv)
             out ? out : sc.file, WHIRL_OUTPATH_MAX);
     return 2;
   }
-  if (sc.model == WHIRL_MODEL_ROD && sc.segments > WHIRL_MAX_SEGMENTS_RUN) {
-    const whirl_scene_key *k = whirl_scene_find(&sc, "rod.segments");
-    fprintf(stderr,
-            "%s:%d: rod.segments: N = %d is beyond double precision for a run: the residual's "
-            "rounding floor (~eps N^4 = %.2g) stalls the integrator's Newton iteration at "
-            "t = 0 (measured: from 6000 segments; at most %d)\n",
-            k ? k->origin : sc.source, k ? k->line : 0, sc.segments,
-            DBL_EPSILON * pow((double)sc.segments, 4), WHIRL_MAX_SEGMENTS_RUN);
-    return 2;
-  }
-  double mem, disk;
-  whirl_run_estimate(&sc, &mem, &disk);
-  if (!force && (mem > LIMIT_MEMORY || (!no_output && disk > LIMIT_DISK))) {
-    fprintf(stderr,
-            "%s: this run needs about %.3g GiB of memory and writes about %.3g GiB; "
-            "refused (limits 8 and 16 GiB: --force to run anyway)\n",
-            sc.source, mem / (1024.0 * 1024 * 1024), disk / (1024.0 * 1024 * 1024));
-    return 2;
+  if ((st = check_size(&sc, no_output, force)) != 0) {
+    return st;
   }
   const unsigned flags =
       (sc.model == WHIRL_MODEL_ROD ? WHIRL_OUTPATH_XMF : 0u) | (force ? WHIRL_OUTPATH_FORCE : 0u);
@@ -287,29 +287,11 @@ int whirl_cmd_run(int argc, char **argv)
     if (ps.tty) {
       fputc('\n', stderr);
     }
-    if (st == WHIRL_EINTR) {
-      fprintf(stderr, "whirl run: %s\n", whirl_error_message());
-      return caught == SIGTERM ? 143 : 130;
-    }
-    fprintf(stderr, "whirl run: %s\n", whirl_error_message());
-    return whirl_status_exit_code(st);
+    return run_failed(st);
   }
   if (ps.tty && sc.model == WHIRL_MODEL_ROD) {
     fputc('\n', stderr);
   }
-  whirl_tsv_observables_header(stdout, NULL);
-  whirl_tsv_observables_row(stdout, &res.obs, NULL, 0);
-  if (sc.model == WHIRL_MODEL_ROD) {
-    fprintf(stderr,
-            "t_final=%.6g\nsteady=%d\nframes=%d\nsteps=%ld\nresidual_evals=%ld\n"
-            "jacobian_evals=%ld\nnonlinear_failures=%ld\nerror_test_failures=%ld\n"
-            "max_drift=%.3g\n",
-            res.t_final, res.steady, res.frames, res.steps, res.residual_evals,
-            res.jacobian_evals, res.nonlinear_failures, res.error_test_failures, res.max_drift);
-  }
-  if (!no_output) {
-    fprintf(stderr, "output=%s\n", path);
-  }
-  fprintf(stderr, "wall_time=%.3g\n", res.wall_time);
+  print_result(&sc, &res, no_output ? NULL : path);
   return 0;
 }

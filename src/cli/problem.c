@@ -63,3 +63,21 @@ int cli_problem_rod(const cli_spec *spec, const cli_problem *pb, int segments, i
   whirl_params_rod_twist(pb->slenderness, WHIRL_POISSON_DEFAULT, &rp->twist_stiffness, &rp->zeta);
   return 0;
 }
+
+void cli_problem_rod_opts(cli_opt opts[CLI_PROBLEM_ROD_NOPTS], int *segments, int *no_twist)
+{
+  opts[0] = (cli_opt){"--segments", "N", "-", "100", "segments of the discrete rod", OPT_INT,
+                      segments, 0};
+  opts[1] = (cli_opt){"--no-twist", NULL, "-", "",
+                      "pure bending elastica: no twist, no rotational drag", OPT_FLAG, no_twist, 0};
+}
+
+int cli_problem_parse(cli_spec *spec, cli_problem *pb, int argc, char **argv)
+{
+  const int st = cli_parse(spec, argc, argv);
+  if (st != 0) {
+    return st == 1 ? 0 : 2;
+  }
+  const int bad = cli_problem_check(spec, pb);
+  return bad != 0 ? bad : -1;
+}
