@@ -216,6 +216,9 @@ static void print_result(const whirl_scene *sc, const whirl_run_result *res, con
   fprintf(stderr, "wall_time=%.3g\n", res->wall_time);
 }
 
+/* Not split further: a third of it is the option table (data), the rest a
+ * straight sequence (parse, load, check, claim, run, print) whose pieces
+ * are the helpers above. */
 int whirl_cmd_run(int argc, char **argv)
 {
   const char *out = NULL, *resume = NULL;

@@ -63,6 +63,9 @@ static int backward_error(const whirl_eigen_problem *p, double a, double b, cons
   return WHIRL_OK;
 }
 
+/* One function on purpose: ARPACK's reverse communication (dnaupd until
+ * done, then dneupd) shares its work arrays and flags across the loop, and
+ * splitting it would pass all of them around. */
 int whirl_eigen_nearest(const whirl_eigen_problem *p, int nev, whirl_eigen_pair *out, int *count,
                         whirl_eigen_stats *stats)
 {

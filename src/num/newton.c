@@ -121,6 +121,8 @@ static double wnorm_inf(const double *v, const double *w, int n)
   return m;
 }
 
+/* One loop on purpose: the line search, the two stopping tests and the
+ * statistics share the iterate, the residual and the factors of one step. */
 int whirl_newton_solve(whirl_newton *nw, whirl_resfn f, whirl_jacfn jacobian, void *ctx,
                        double *y, double ftol, double ytol, int maxit,
                        whirl_newton_stats *stats)
