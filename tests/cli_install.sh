@@ -55,7 +55,7 @@ for pt in "952.6 15 0 100" "0.3 40 0.02 30" "1e5 5 0.1 1000"; do
   set -- $pt
   got=$(LD_LIBRARY_PATH="$P/lib" "$TMPD/lp" "$@")
   got_s=$("$TMPD/lp-static" "$@")
-  want=$($BIN linear --sp "$1" --psi "$2" --eccentricity "$3" --slenderness "$4" | awk -F'\t' 'NR == 2 { print $2 }')
+  want=$($BIN linear --sp "$1" --psi "$2" --eccentricity "$3" --slenderness "$4" | table - | awk -F'\t' 'NR == 2 { print $2 }')
   if [ -n "$want" ] && [ "$got" = "$want" ] && [ "$got_s" = "$want" ]; then
     ok "C example: Fz($pt) = $want, as whirl linear prints"
   else
@@ -74,7 +74,7 @@ grep -q '^\.TH WHIRL "1"' "$P/share/man/man1/whirl.1" && grep -q 'continue' "$P/
   || bad "man page" "$(head -n 5 "$P/share/man/man1/whirl.1")"
 got=$(env -u WHIRL_LIB PYTHONDONTWRITEBYTECODE=1 PYTHONPATH="$P/lib/python3/dist-packages" /usr/bin/python3 -c \
   'import whirl; print(whirl.LIBRARY); print("%.12g" % whirl.linear(sp=952.6)["Fz"][0])' 2>&1)
-want=$($BIN linear --sp 952.6 | awk -F'\t' 'NR == 2 { print $2 }')
+want=$($BIN linear --sp 952.6 | table - | awk -F'\t' 'NR == 2 { print $2 }')
 [ "$got" = "$(printf '%s\n%s' "$P/lib/libwhirl.so.$M" "$want")" ] && ok "installed Python module loads $P/lib's library" \
   || bad "installed Python module" "$got"
 

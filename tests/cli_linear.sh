@@ -4,40 +4,40 @@
 . tests/lib_cli.sh
 
 expect "linear sweep runs" 0 $BIN linear --psi 15 --slenderness 100 --eccentricity 0 --sp 0.1:1e4:7
-if [ "$(head -n 1 "$OUT")" = "$(printf 'Sp\tFz\tTz\tTxy\tdelta\tdtheta')" ]; then ok "header line"; else bad "header line" "$(head -n 1 "$OUT")"; fi
-[ "$(wc -l <"$OUT")" -eq 8 ] && ok "COUNT rows" || bad "COUNT rows" "$(wc -l <"$OUT") lines"
-awk -F'\t' 'NR > 1 && NF != 6 { exit 1 }' "$OUT" && ok "six columns" || bad "six columns" "bad row"
+if [ "$(table | head -n 1)" = "$(printf 'Sp\tFz\tTz\tTxy\tdelta\tdtheta')" ]; then ok "header line"; else bad "header line" "$(table | head -n 1)"; fi
+[ "$(table | wc -l)" -eq 8 ] && ok "COUNT rows" || bad "COUNT rows" "$(table | wc -l) lines"
+table | awk -F'\t' 'NR > 1 && NF != 6 { exit 1 }' && ok "six columns" || bad "six columns" "bad row"
 # log spacing: Sp = 0.1 * 10^(5 i/6), first and last exact
-awk -F'\t' 'NR > 1 { i = NR - 2; want = 0.1 * exp(log(10) * 5 * i / 6); d = ($1 - want) / want; if (d < -1e-11 || d > 1e-11) exit 1 }' "$OUT" \
-  && ok "log-spaced Sp" || bad "log-spaced Sp" "$(cut -f1 "$OUT" | tr '\n' ' ')"
+table | awk -F'\t' 'NR > 1 { i = NR - 2; want = 0.1 * exp(log(10) * 5 * i / 6); d = ($1 - want) / want; if (d < -1e-11 || d > 1e-11) exit 1 }' \
+  && ok "log-spaced Sp" || bad "log-spaced Sp" "$(table | cut -f1 | tr '\n' ' ')"
 # at least 10 significant digits in the mantissa of every number
-awk -F'\t' 'NR > 2 { for (i = 2; i <= NF; i++) { m = $i; sub(/^-/, "", m); sub(/[eE].*/, "", m); gsub(/\./, "", m); sub(/^0+/, "", m); if (length(m) < 10) exit 1 } }' "$OUT" \
-  && ok "10 significant digits" || bad "10 significant digits" "$(sed -n 3p "$OUT")"
+table | awk -F'\t' 'NR > 2 { for (i = 2; i <= NF; i++) { m = $i; sub(/^-/, "", m); sub(/[eE].*/, "", m); gsub(/\./, "", m); sub(/^0+/, "", m); if (length(m) < 10) exit 1 } }' \
+  && ok "10 significant digits" || bad "10 significant digits" "$(table | sed -n 3p)"
 
 # defaults are psi 15, L/a 100, E 0
 expect "defaults" 0 $BIN linear --sp 13.7:13.7:1
-cp "$OUT" "$TMPD/def"
+table >"$TMPD/def"
 expect "explicit defaults" 0 $BIN linear --psi 15 --slenderness 100 --eccentricity 0 --sp 13.7:13.7:1
-cmp -s "$OUT" "$TMPD/def" && ok "defaults are psi 15, L/a 100, E 0" || bad "defaults" "differ"
+table | cmp -s - "$TMPD/def" && ok "defaults are psi 15, L/a 100, E 0" || bad "defaults" "differ"
 
 # --drag-ratio: Fz scales with (1 - R), the torques not at all
 expect "drag ratio" 0 $BIN linear --drag-ratio 0.25 --sp 13.7
 r0=$(awk 'BEGIN { g = log(100); printf "%.17g", (g + 0.5) / (2 * (g - 0.5)) }')
-paste "$OUT" "$TMPD/def" | awk -F'\t' -v r0="$r0" \
+table | paste - "$TMPD/def" | awk -F'\t' -v r0="$r0" \
   'NR == 2 { q = ($2 / $8) / ((1 - 0.25) / (1 - r0)); if (q < 1 - 1e-10 || q > 1 + 1e-10 || $3 != $9) exit 1 }' \
-  && ok "drag ratio scales Fz by (1-R)" || bad "drag ratio" "$(paste "$OUT" "$TMPD/def")"
+  && ok "drag ratio scales Fz by (1-R)" || bad "drag ratio" "$(table | paste - "$TMPD/def")"
 
 # folds: two for E = 0, a maximum of Tz then a minimum
 expect "folds" 0 $BIN linear --folds --psi 15 --slenderness 100 --eccentricity 0
-[ "$(wc -l <"$OUT")" -eq 3 ] && ok "two folds at E = 0" || bad "two folds" "$(cat "$OUT")"
+[ "$(table | wc -l)" -eq 3 ] && ok "two folds at E = 0" || bad "two folds" "$(cat "$OUT")"
 expect "no folds at E = 0.2" 0 $BIN linear --folds --eccentricity 0.2
-[ "$(wc -l <"$OUT")" -eq 1 ] && ok "no fold at E = 0.2 (header only)" || bad "no fold at 0.2" "$(cat "$OUT")"
+[ "$(table | wc -l)" -eq 1 ] && ok "no fold at E = 0.2 (header only)" || bad "no fold at 0.2" "$(cat "$OUT")"
 expect "cusp" 0 $BIN linear --cusp
 grep_out "cusp header" '^psi_deg	E_c	Sp_c$'
 
 # shape
 expect "shape" 0 $BIN linear --shape --sp 952.598 --frames 3 --points 11
-[ "$(wc -l <"$OUT")" -eq 34 ] && ok "shape rows = frames x points + header" || bad "shape rows" "$(wc -l <"$OUT")"
+[ "$(table | wc -l)" -eq 34 ] && ok "shape rows = frames x points + header" || bad "shape rows" "$(table | wc -l)"
 grep_out "shape header" '^t	s	x	y	z$'
 expect "shape to HDF5" 0 $BIN linear --shape --sp 100 -o "$TMPD/shape.h5"
 [ -s "$TMPD/shape.h5" ] && ok "shape file written" || bad "shape file" "missing"

@@ -5,16 +5,16 @@
 . tests/lib_cli.sh
 
 # finite() FILE: every field of every line after the header is a finite number
-finite() { awk -F'\t' 'NR > 1 { for (i = 1; i <= NF; i++) if ($i !~ /^-?[0-9.]+(e[-+]?[0-9]+)?$/) { bad = 1 } } END { exit bad }' "$1"; }
+finite() { table "$1" | awk -F'\t' 'NR > 1 { for (i = 1; i <= NF; i++) if ($i !~ /^-?[0-9.]+(e[-+]?[0-9]+)?$/) { bad = 1 } } END { exit bad }'; }
 
 expect "linear --sp 1e12:1e15:4" 0 $BIN linear --sp 1e12:1e15:4
 finite "$OUT" && ok "all finite" || bad "all finite" "$(cat "$OUT")"
-[ "$(wc -l <"$OUT")" -eq 5 ] && ok "four rows" || bad "four rows" "$(cat "$OUT")"
+[ "$(table | wc -l)" -eq 5 ] && ok "four rows" || bad "four rows" "$(cat "$OUT")"
 # dtheta against the semi-infinite asymptote (tests/test_linear.c derives it):
 # psi = 15 deg, E = 0: dtheta = 3 pi/8 - cos(pi/8) Sp^(1/4) - pi/4; 1e-9: the
 # 12 printed digits
-awk -F'\t' 'NR > 1 { l = exp(log($1) / 4); pi = atan2(0, -1); want = pi / 8 - cos(pi / 8) * l
-  if (!(($6 - want) ^ 2 <= (1e-9 * want) ^ 2)) { print "Sp " $1 ": dtheta " $6 " not " want; bad = 1 } } END { exit bad }' "$OUT" >"$TMPD/why" &&
+table | awk -F'\t' 'NR > 1 { l = exp(log($1) / 4); pi = atan2(0, -1); want = pi / 8 - cos(pi / 8) * l
+  if (!(($6 - want) ^ 2 <= (1e-9 * want) ^ 2)) { print "Sp " $1 ": dtheta " $6 " not " want; bad = 1 } } END { exit bad }' >"$TMPD/why" &&
   ok "dtheta on its asymptote" || bad "dtheta on its asymptote" "$(cat "$TMPD/why")"
 
 expect "linear, larger Sp and eccentric" 0 $BIN linear --sp 1e15:1e300:30 --eccentricity 0.3 --psi 80
@@ -25,7 +25,7 @@ finite "$OUT" && ok "all finite up to Sp 1e300" || bad "all finite up to 1e300" 
 expect "overflowing Fz refused" 1 $BIN linear --sp 1e290:1e300:3 --eccentricity 1e5
 grep_err "names column and point" '^whirl linear: Sp = 1e\+300: Fz = inf is not finite'
 finite "$OUT" && ok "nothing non-finite printed" || bad "nothing non-finite printed" "$(cat "$OUT")"
-[ "$(wc -l <"$OUT")" -eq 3 ] && ok "the finite rows before it" || bad "rows before" "$(cat "$OUT")"
+[ "$(table | wc -l)" -eq 3 ] && ok "the finite rows before it" || bad "rows before" "$(cat "$OUT")"
 
 # the shape file at Sp = 1e14: every stored number finite
 expect "shape at Sp 1e14" 0 $BIN linear --shape --sp 1e14 --eccentricity 0.04 --points 201 --frames 4 -o "$TMPD/s.h5"

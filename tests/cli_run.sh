@@ -8,10 +8,10 @@ expect "default linear scene" 0 $BIN run scenes/default-linear.ini -o "$TMPD/d.h
 grep_out "TSV header" '^Sp	Fz	Tz	Txy	delta	dtheta$'
 grep_err "log on stderr" '^output='
 # the run agrees with `whirl linear` at the scene's Sp
-sp=$(sed -n 2p "$OUT" | cut -f1)
-fz=$(sed -n 2p "$OUT" | cut -f2)
+sp=$(table | sed -n 2p | cut -f1)
+fz=$(table | sed -n 2p | cut -f2)
 expect "linear at the scene's Sp" 0 $BIN linear --sp "$sp" --slenderness "$(awk 'BEGIN { printf "%.17g", 0.05 / 435e-6 }')"
-fz2=$(sed -n 2p "$OUT" | cut -f2)
+fz2=$(table | sed -n 2p | cut -f2)
 awk -v a="$fz" -v b="$fz2" 'BEGIN { d = (a - b) / b; exit !(d < 1e-9 && d > -1e-9) }' && ok "run = linear" || bad "run = linear" "$fz vs $fz2"
 
 for f in scenes/*.ini; do
@@ -19,7 +19,7 @@ for f in scenes/*.ini; do
 done
 
 expect "--set override" 0 $BIN run scenes/default-linear.ini --set drive.rpm=2 --no-output
-sp2=$(sed -n 2p "$OUT" | cut -f1)
+sp2=$(table | sed -n 2p | cut -f1)
 awk -v a="$sp" -v b="$sp2" 'BEGIN { d = b / a - 2; exit !(d < 1e-9 && d > -1e-9) }' && ok "rpm doubles Sp" || bad "rpm doubles Sp" "$sp $sp2"
 
 # bad scenes: exit 2, FILE:LINE: key: why, nothing written

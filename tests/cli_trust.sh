@@ -184,5 +184,5 @@ expect "a scene from --set alone" 0 $BIN run --set rod.length=0.05 --set rod.rad
 expect "--set alone needs -o" 2 $BIN run --set rod.length=0.05 --set rod.radius=435e-6 --set fluid.viscosity=1 --set drive.rpm=1
 grep_err "says so" 'needs -o'
 expect "--set drive.rpm over a scene's drive.sp" 0 $BIN run "$D/s.ini" --set drive.rpm=0.5 --set numerics.model=linear --no-output
-awk -F'\t' 'NR == 2 { exit !($1 > 39 && $1 < 41) }' "$OUT" && ok "Sp from 0.5 rpm (39.8 at tau = 761 s)" || bad "rate replaced" "$(cat "$OUT")"
+table | awk -F'\t' 'NR == 2 { exit !($1 > 39 && $1 < 41) }' && ok "Sp from 0.5 rpm (39.8 at tau = 761 s)" || bad "rate replaced" "$(cat "$OUT")"
 finish

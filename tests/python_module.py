@@ -36,7 +36,7 @@ def same_as_cli(name, table, args, drop_header=False):
     rc, out, err = cli(*args)
     if rc != 0:
         return bad(name, "whirl %s: exit %d: %s" % (" ".join(map(str, args)), rc, err[:300]))
-    lines = out.splitlines()
+    lines = [l for l in out.splitlines() if not l.startswith("#")]  # the version, command, units
     header = lines[0].split("\t")
     if list(table) != header:
         return bad(name, "columns %s, the command prints %s" % (list(table), header))
@@ -166,7 +166,7 @@ rc, out, err = cli("run", "scenes/default-linear.ini", "-o", out_cli, "--set", "
                    "--set", "output.frames=7")
 res = whirl.run("scenes/default-linear.ini", out_py, {"drive.rpm": 3}, **{"output.frames": 7})
 if rc == 0:
-    lines = out.splitlines()
+    lines = [l for l in out.splitlines() if not l.startswith("#")]  # the version, command, units
     mine = ["%.12g" % res[k][0] for k in whirl.COLUMNS]
     if lines[0].split("\t") == list(res) and lines[1].split("\t") == mine:
         ok("run: the observables the command prints")

@@ -1,5 +1,8 @@
 /* whirl/tsv.h: the tab-separated tables whirl prints on stdout.
- * One header line, then rows; numbers with 12 significant digits.
+ * First `#` lines: "# whirl VERSION", "# command: ARGV" (shell-quoted, to
+ * re-run it) and one "# COLUMN: UNIT" a column (docs/output.md, "Tables
+ * on stdout"); then one header line, then rows; numbers with 12
+ * significant digits.
  *
  * A non-finite number is never printed: a row holding one is refused whole
  * (nothing of it is written), the function returns WHIRL_ENUMERIC with the
@@ -13,7 +16,26 @@
 
 #include "whirl/observables.h"
 
-/* "Sp\tFz\tTz\tTxy\tdelta\tdtheta" (+ extra columns, tab-separated, or NULL) */
+/* Record the command line the tables name in their "# command:" line
+ * (main() calls it once; until then that line is left out).  Each argument
+ * is shell-quoted where it needs it; one too long for the record is cut
+ * and the line says so. */
+void whirl_tsv_set_command(int argc, char *const *argv);
+
+/* The recorded command line ("" if none). */
+const char *whirl_tsv_command(void);
+
+/* The unit of column `column` in a table whose header is `header` (tab-
+ * separated: a few names mean different things in different tables), or
+ * NULL if whirl has none for it (a defect: tests/cli_units.sh). */
+const char *whirl_tsv_unit(const char *column, const char *header);
+
+/* The `#` lines, then the header line `columns` (names, tab-separated).
+ * Every table whirl prints begins here. */
+void whirl_tsv_header(FILE *f, const char *columns);
+
+/* whirl_tsv_header of "Sp\tFz\tTz\tTxy\tdelta\tdtheta" (+ extra columns,
+ * tab-separated, or NULL) */
 void whirl_tsv_observables_header(FILE *f, const char *extra);
 
 /* One row of observables; extra values appended when nextra > 0.

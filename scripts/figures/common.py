@@ -37,15 +37,29 @@ class FigureError(Exception):
 
 # ---------------------------------------------------------------- whirl and scenes
 
-def parse_tsv(text, what):
-    """whirl's TSV: a header line, then rows of numbers.  Returns {column: array}
-    (arrays of length 0 when only the header was printed)."""
-    lines = [ln for ln in text.splitlines() if ln.strip()]
+def parse_tsv(text, what, units=None):
+    """whirl's TSV: leading `#` lines (the version, "# command: ...", and
+    "# COLUMN: UNIT" for each column), a header line, then rows of numbers.
+    Returns {column: array} (arrays of length 0 when only the header was
+    printed); when units is a dict it gets {column: unit} from the `#` lines.
+    Output without `#` lines (an older whirl's) reads the same."""
+    lines = [(i, ln) for i, ln in enumerate(text.splitlines(), start=1) if ln.strip()]
+    k = 0
+    while k < len(lines) and lines[k][1].startswith("#"):
+        name, sep, unit = lines[k][1][1:].strip().partition(": ")
+        if units is not None and sep and name not in ("command",):
+            units[name] = unit
+        k += 1
+    lines = lines[k:]
     if not lines:
         raise FigureError("%s: no output (expected a TSV header line)" % what)
-    header = lines[0].split("\t")
+    header = lines[0][1].split("\t")
+    if units is not None:
+        for name in list(units):
+            if name not in header:
+                del units[name]
     rows = []
-    for i, ln in enumerate(lines[1:], start=2):
+    for i, ln in lines[1:]:
         fields = ln.split("\t")
         if len(fields) != len(header):
             raise FigureError("%s: line %d has %d fields, the header has %d: %r"

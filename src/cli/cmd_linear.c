@@ -72,7 +72,7 @@ static int do_cusp(const linear_args *a)
   if (st != WHIRL_OK) {
     return fail(st);
   }
-  printf("psi_deg\tE_c\tSp_c\n");
+  whirl_tsv_header(stdout, "psi_deg\tE_c\tSp_c");
   static const char *const cols[3] = {"psi_deg", "E_c", "Sp_c"};
   const double v[3] = {a->pb.psi_deg, ec, spc};
   if ((st = whirl_tsv_row(stdout, cols, v, 3)) != WHIRL_OK) {
@@ -155,7 +155,7 @@ static int do_shape(const linear_args *a)
     return 0;
   }
   static const char *const cols[5] = {"t", "s", "x", "y", "z"};
-  printf("t\ts\tx\ty\tz\n");
+  whirl_tsv_header(stdout, "t\ts\tx\ty\tz");
   for (int f = 0; f < a->frames && st == WHIRL_OK; f++) {
     for (int i = 0; i < a->points && st == WHIRL_OK; i++) {
       const double *p = r + ((size_t)f * (size_t)a->points + (size_t)i) * 3;

@@ -13,7 +13,7 @@ int whirl_cmd_continue(int argc, char **argv);
 #define WHIRL_CLI_LIMIT_MEMORY (8.0 * 1024 * 1024 * 1024)
 #define WHIRL_CLI_LIMIT_DISK (16.0 * 1024 * 1024 * 1024)
 
-/* The command line joined with spaces, for the output files. */
+/* The command line, shell-quoted (whirl_tsv_command), for the output files. */
 const char *whirl_cli_command_line(void);
 
 #endif

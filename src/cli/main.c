@@ -6,22 +6,9 @@
 #include "whirl/tsv.h"
 #include "whirl/version.h"
 
-static char command_line[4096];
-
-const char *whirl_cli_command_line(void) { return command_line; }
-
-static void keep_command_line(int argc, char **argv)
-{
-  size_t used = 0;
-  for (int i = 0; i < argc && used + 2 < sizeof command_line; i++) {
-    int n = snprintf(command_line + used, sizeof command_line - used, "%s%s", i ? " " : "",
-                     argv[i]);
-    if (n < 0) {
-      break;
-    }
-    used += (size_t)n;
-  }
-}
+/* One record of the command line, shell-quoted (whirl_tsv_set_command):
+ * the tables' "# command:" line and the output files' `command`. */
+const char *whirl_cli_command_line(void) { return whirl_tsv_command(); }
 
 static const struct {
   const char *name;
@@ -55,7 +42,7 @@ static void usage(FILE *f)
 
 int main(int argc, char **argv)
 {
-  keep_command_line(argc, argv);
+  whirl_tsv_set_command(argc, argv);
   if (argc < 2) {
     usage(stderr);
     return 2;
