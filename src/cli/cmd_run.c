@@ -9,6 +9,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 #include <unistd.h>
 
 #include "cli/commands.h"
@@ -21,8 +22,12 @@
 #include "whirl/tsv.h"
 
 typedef struct {
-  int tty;  /* stderr is a terminal: a bar redrawn in place */
-  int last; /* last tenth reported (plain lines) */
+  int tty;           /* stderr is a terminal: a bar redrawn in place */
+  int steady;        /* numerics.steady_tol may end the run before t_end */
+  double wall0;      /* when the run started (monotonic clock) [s] */
+  double shown;      /* when a line or the bar was last printed; < 0: never */
+  int pending;       /* the last frame's report not printed yet */
+  double fraction, t, eta; /* that report */
 } progress_state;
 
 /* SIGINT / SIGTERM: the run stops at its next frame and keeps its file. */
@@ -56,29 +61,104 @@ static void catch_signals(void)
  * 9000: a matter of rounding), so runs stop at 5000. */
 #define MAX_SEGMENTS 5000
 
-/* A bar with the simulated time and the ETA on a terminal, key=value
- * lines at every tenth otherwise. */
+/* Progress: at the first frame, then at most every PROGRESS_PLAIN s of
+ * wall time (key=value lines, when stderr is a file or a pipe) or
+ * PROGRESS_BAR s (a bar redrawn in place with \r on a terminal), and the
+ * last frame at the end (progress_end).  The ETA is the wall time left to
+ * t_end at the pace so far; with numerics.steady_tol the run may end
+ * sooner, and the line says so. */
+#define PROGRESS_PLAIN 2.0
+#define PROGRESS_BAR 0.25
+
+/* The integrator steps a rod run needs, estimated: ~STEPS_PER_PERIOD a
+ * period of the clamp (the transient's oscillation at ~Sp in the turning
+ * frame sets the step, docs/design.md).  Measured, scenes/rod-sp1000.ini
+ * from rest: 9140 steps over the 243 periods to steady (1.52 tau), 37.7 a
+ * period; 9282 over 318 periods to 2 tau, 29.  Slower drives need more a
+ * period (Sp 10: 131) but few periods, far below the warning. */
+#define STEPS_PER_PERIOD 40.0
+#define STEPS_WARN 1e5
+
+static double wall_now(void)
+{
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static void progress_print(progress_state *ps, double now)
+{
+  const char *sooner = ps->steady ? " (sooner if steady)" : "";
+  char eta[32] = "?"; /* none before the first step */
+  if (ps->fraction > 0) {
+    snprintf(eta, sizeof eta, "%.3g", ps->eta);
+  }
+  if (ps->tty) {
+    char bar[41];
+    const int full = (int)(40 * fmin(fmax(ps->fraction, 0), 1));
+    memset(bar, '#', (size_t)full);
+    memset(bar + full, '.', (size_t)(40 - full));
+    bar[40] = '\0';
+    fprintf(stderr, "\r[%s] %5.1f%%  t = %.4g s  wall %.0f s  ETA %s s%s\033[K", bar,
+            100 * ps->fraction, ps->t, now - ps->wall0, eta, sooner);
+  } else {
+    fprintf(stderr, "progress=%.3f t=%.6g wall_s=%.3g eta_s=%s%s\n", ps->fraction, ps->t,
+            now - ps->wall0, eta, sooner);
+  }
+  ps->shown = now;
+  ps->pending = 0;
+}
+
+/* The state before a run; warn (plain runs, not a resume) when the run
+ * will take very many steps. */
+static progress_state progress_start(const whirl_scene *sc, int warn)
+{
+  progress_state ps = {isatty(STDERR_FILENO), sc->steady_tol > 0, wall_now(), -1, 0, 0, 0, 0};
+  if (warn && sc->model == WHIRL_MODEL_ROD) {
+    const double t_end = sc->t_end > 0 ? sc->t_end : 3 * sc->phys.tau;
+    const double periods = fabs(sc->phys.omega) * t_end / (2 * M_PI);
+    const double steps = sc->step > 0 ? t_end / sc->step : STEPS_PER_PERIOD * periods;
+    if (steps >= STEPS_WARN && sc->step > 0) {
+      fprintf(stderr, "whirl run: warning: %.3g backward-Euler steps to t_end = %.6g s (t_end "
+                      "over numerics.step)\n", steps, t_end);
+    } else if (steps >= STEPS_WARN) {
+      fprintf(stderr,
+              "whirl run: warning: this run needs about %.2g integrator steps (an estimate: ~%.0f "
+              "a period of the clamp, over its %.3g periods to t_end = %.6g s)%s\n",
+              steps, STEPS_PER_PERIOD, periods, t_end,
+              sc->steady_tol > 0 ? "; steady_tol may end it sooner" : "");
+    }
+  }
+  return ps;
+}
+
 static int progress(void *ctx, double fraction, double t, double eta)
 {
   progress_state *ps = ctx;
   if (caught) {
     return 1;
   }
-  if (ps->tty) {
-    char bar[41];
-    const int full = (int)(40 * fmin(fmax(fraction, 0), 1));
-    memset(bar, '#', (size_t)full);
-    memset(bar + full, '.', (size_t)(40 - full));
-    bar[40] = '\0';
-    fprintf(stderr, "\r[%s] %5.1f%%  t = %-10.4g s  ETA %6.1f s", bar, 100 * fraction, t, eta);
-    return 0;
-  }
-  const int tenth = (int)(10 * fraction);
-  if (tenth > ps->last) {
-    ps->last = tenth;
-    fprintf(stderr, "progress=%.2f t=%.6g eta_s=%.3g\n", fraction, t, eta);
+  const double now = wall_now();
+  ps->fraction = fraction;
+  ps->t = t;
+  ps->eta = eta;
+  ps->pending = 1;
+  if (ps->shown < 0 || now - ps->shown >= (ps->tty ? PROGRESS_BAR : PROGRESS_PLAIN)) {
+    progress_print(ps, now);
   }
   return 0;
+}
+
+/* After the run: the last frame's report if it was not printed, and the
+ * end of the bar's line. */
+static void progress_end(progress_state *ps)
+{
+  if (ps->pending) {
+    progress_print(ps, wall_now());
+  }
+  if (ps->tty && ps->shown >= 0) {
+    fputc('\n', stderr);
+  }
 }
 
 static int progress(void *ctx, double fraction, double t, double eta);
@@ -106,12 +186,10 @@ static int do_resume(const cli_spec *spec, const char *h5, const cli_list *sets,
   catch_signals();
   fprintf(stderr, "resume=%s\nscene=%s\n", h5, sc.source);
   whirl_run_result res;
-  progress_state ps = {isatty(STDERR_FILENO), -1};
+  progress_state ps = progress_start(&sc, 0);
   st = whirl_run_resume(&sc, h5, whirl_cli_command_line(), progress, &ps, &res);
   whirl_outpath_release(h5);
-  if (ps.tty) {
-    fputc('\n', stderr);
-  }
+  progress_end(&ps);
   if (st != WHIRL_OK) {
     fprintf(stderr, "whirl run: %s\n", whirl_error_message());
     return st == WHIRL_EINTR ? (caught == SIGTERM ? 143 : 130) : whirl_status_exit_code(st);
@@ -282,24 +360,19 @@ int whirl_cmd_run(int argc, char **argv)
   fprintf(stderr, "scene=%s\nmodel=%s\nSp=%.6g\n", sc.source,
           sc.model == WHIRL_MODEL_ROD ? "rod" : "linear", sc.phys.sp);
   whirl_run_result res;
-  progress_state ps = {isatty(STDERR_FILENO), -1};
+  progress_state ps = progress_start(&sc, 1);
   st = whirl_run(&sc, no_output ? NULL : path, whirl_cli_command_line(), progress, &ps, &res);
   if (!no_output) {
     whirl_outpath_release(path);
   }
+  progress_end(&ps);
   if (st != WHIRL_OK) {
-    if (ps.tty) {
-      fputc('\n', stderr);
-    }
     if (st == WHIRL_EINTR) {
       fprintf(stderr, "whirl run: %s\n", whirl_error_message());
       return caught == SIGTERM ? 143 : 130;
     }
     fprintf(stderr, "whirl run: %s\n", whirl_error_message());
     return whirl_status_exit_code(st);
-  }
-  if (ps.tty && sc.model == WHIRL_MODEL_ROD) {
-    fputc('\n', stderr);
   }
   whirl_tsv_observables_header(stdout, NULL);
   whirl_tsv_observables_row(stdout, &res.obs, NULL, 0);
