@@ -82,7 +82,9 @@ static void catch_signals(void)
 static double wall_now(void)
 {
   struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
+  if (clock_gettime(CLOCK_MONOTONIC, &ts) != 0) {
+    return 0; /* no clock: progress at the first frame and at the end only */
+  }
   return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
