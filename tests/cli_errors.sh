@@ -34,6 +34,7 @@ LONG="scenes/rod-sp1000.ini --set numerics.steady_tol=0 --set numerics.t_end=1e6
 expect "stopped run, directory removed: the stop's exit" 130 timeout --preserve-status -s INT 1.5 $BIN run $LONG -o "$TMPD/gone/x.h5"
 wait
 grep_err "the stop first" '^whirl run: run: stopped at t = [^;]* s \([0-9]+ frames kept\); also: .*gone/x\.h5: cannot'
-[ "$(grep -c 'whirl run:' "$ERR")" -eq 1 ] && ok "one message line" || bad "one message line" "$(grep 'whirl run:' "$ERR")"
+# (the many-steps warning of this long run comes before, a line of its own)
+[ "$(grep 'whirl run:' "$ERR" | grep -vc '^whirl run: warning: ')" -eq 1 ] && ok "one message line" || bad "one message line" "$(grep 'whirl run:' "$ERR")"
 
 finish
