@@ -10,10 +10,10 @@ V=$(sed -n 's/^#define WHIRL_VERSION "\(.*\)"/\1/p' include/whirl/version.h)
 
 # units NAME: the last command's stdout has the # lines for its table
 units() {
-  awk -F'\t' -v v="# whirl $V" -v name="$1" '
+  awk -F'\t' -v v="# whirl $V" -v c="# command: $BIN " -v name="$1" '
     function fail(why) { print "FAIL " name ": " why; bad = 1; exit 1 }
     NR == 1 { if ($0 != v) fail("line 1 is \"" $0 "\", not \"" v "\""); next }
-    NR == 2 { if ($0 !~ /^# command: [^ ]*whirl /) fail("line 2 is not the command line: " $0); next }
+    NR == 2 { if (index($0, c) != 1) fail("line 2 is not the command line \"" c "...\": " $0); next }
     /^#/ { if (header) fail("a # line after the header"); u[++nu] = $0; next }
     !header { header = 1; nf = NF
               if (nu != NF) fail(NF " columns, " nu " unit lines")
