@@ -29,7 +29,7 @@ CPPFLAGS += -Iinclude -Isrc -D_DEFAULT_SOURCE $(PKG_CFLAGS)
 # Smith's complex division inline instead of the Annex G library call
 # (our complex values are finite and well scaled; see docs/design.md).
 CFLAGS   += -std=c11 $(OPT) -g -fcx-fortran-rules $(WARN) $(EXTRA_CFLAGS)
-LDLIBS   += $(PKG_LIBS) $(SUN_LIBS) -larpack -llapack -lblas -lm
+LDLIBS   += $(PKG_LIBS) $(SUN_LIBS) -larpack -llapack -lblas -lm -pthread
 LDFLAGS  += $(EXTRA_LDFLAGS)
 
 BUILD   := build$(BUILD_SUFFIX)
@@ -46,7 +46,8 @@ TEST_BIN := $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
 BENCH_BIN := $(BENCH_SRC:tests/%.c=$(BUILD)/tests/%)
 
 DEB_PKGS := libsundials-dev liblapacke-dev liblapack-dev libarpack2-dev libgsl-dev libhdf5-dev \
-            libinih-dev pkg-config python3-matplotlib python3-h5py python3-numpy python3-pil
+            libinih-dev pkg-config python3-matplotlib python3-h5py python3-numpy python3-pil \
+            libopenmpi-dev openmpi-bin
 
 .PHONY: all test bench figures deps sanitize clean validate run memcheck fuzz report check-paraview
 all: $(LIB) $(BIN)
@@ -79,7 +80,7 @@ test: all $(TEST_BIN)
 	@BUILD=$(BUILD) BIN=$(BIN) sh tests/run.sh
 
 bench: all $(BENCH_BIN)
-	@for b in $(BENCH_BIN); do $$b || exit 1; done
+	@for b in $(BENCH_BIN); do $$b || exit 1; done; BIN=$(BIN) MPIBIN=$(MPI_BIN) sh tests/bench_sweep.sh
 
 # The main job: the default scene (the seed's experiment as the rod, from rest
 # to steady), the same experiment in the linear model, and a PNG of both.
@@ -280,5 +281,30 @@ check-paraview: all
 	  [ $$rc -eq 0 ] && grep -q '^RESULT checks failed=0' $$d/$$f.out || st=1; \
 	done; exit $$st
 
+# --- MPI (optional): make MPI=1 builds bin/whirl-mpi with mpicc and
+# -DWHIRL_MPI (whirl sweep under mpirun); the default build has no MPI.
+MPI_BIN := bin/whirl-mpi
+MPI_OBJ := $(CLI_SRC:%.c=build-mpi/%.o)
+.PHONY: mpi mpi-test tsan
+ifeq ($(MPI),1)
+all: $(MPI_BIN)
+endif
+mpi: $(MPI_BIN)
+build-mpi/%.o: %.c $(wildcard include/whirl/*.h) $(wildcard src/*/*.h)
+	@mkdir -p $(dir $@)
+	@$(if $(Q),echo "  MPICC   $<")
+	$(Q)mpicc $(CPPFLAGS) $(CFLAGS) -DWHIRL_MPI -c $< -o $@
+$(MPI_BIN): $(MPI_OBJ) $(LIB)
+	@mkdir -p bin
+	@$(if $(Q),echo "  LD      $@")
+	$(Q)mpicc $(CFLAGS) $(LDFLAGS) $(MPI_OBJ) $(LIB) $(LDLIBS) -o $@
+# the sweep tests again with bin/whirl-mpi under mpirun -n 3
+mpi-test: all $(MPI_BIN)
+	@BIN=$(BIN) MPIBIN=$(MPI_BIN) sh tests/cli_sweep.sh
+# the sweep test's binary built with ThreadSanitizer, run at -j 2
+tsan:
+	$(MAKE) all BUILD_SUFFIX=-tsan OPT=-O1 EXTRA_CFLAGS="-fsanitize=thread" EXTRA_LDFLAGS="-fsanitize=thread"
+	BIN=bin/whirl-tsan TSAN_OPTIONS="halt_on_error=1 exitcode=66" sh tests/cli_sweep.sh
+
 clean:
-	rm -rf build build-san lib bin
+	rm -rf build build-san build-mpi build-tsan lib bin

@@ -7,6 +7,7 @@ int whirl_cmd_linear(int argc, char **argv);
 int whirl_cmd_run(int argc, char **argv);
 int whirl_cmd_steady(int argc, char **argv);
 int whirl_cmd_continue(int argc, char **argv);
+int whirl_cmd_sweep(int argc, char **argv);
 
 /* Requests above these need --force (whirl run, whirl linear --shape):
  * memory for the frames and the solver, and the size of what is written. */

@@ -32,6 +32,7 @@ static const struct {
     {"steady", whirl_cmd_steady, "steady rotating states of the nonlinear rod against Sp"},
     {"continue", whirl_cmd_continue, "trace steady states through the folds, with stability"},
     {"run", whirl_cmd_run, "run a scene file and write its HDF5 output"},
+    {"sweep", whirl_cmd_sweep, "a parameter sweep of a scene: threads, MPI, one HDF5 file"},
 };
 
 /* The layout help2man reads (the man page whirl.1 is made from it):

@@ -1,0 +1,95 @@
+/* whirl/sweep.h: parameter sweeps (whirl sweep, docs/sweep.md).
+ *
+ * A sweep file names a base scene, a kind (run | steady | continue) and, in
+ * [vary], scene keys with lists of values; the points are the Cartesian
+ * product of those lists, the first key varying slowest.  Each point is the
+ * base scene with its values applied as --set overrides (whirl_scene_set).
+ *
+ * whirl_sweep_load parses and checks the file (every value of every key is
+ * applied to the base scene once, so a bad value is an error of the file:
+ * "FILE:LINE: key: why", WHIRL_EINVAL).  whirl_sweep_compute computes one
+ * point; it touches no shared mutable state and no HDF5 file except the
+ * run's own temporary output (kind = run), so points may be computed in
+ * parallel threads.  The sweep file itself (whirl_sweep_file_*) is written
+ * by one thread only. */
+#ifndef WHIRL_SWEEP_H
+#define WHIRL_SWEEP_H
+
+#include "whirl/run.h"
+
+typedef enum { WHIRL_SWEEP_RUN = 0, WHIRL_SWEEP_STEADY = 1, WHIRL_SWEEP_CONTINUE = 2 } whirl_sweep_kind;
+
+#define WHIRL_SWEEP_MAX_KEYS 16
+#define WHIRL_SWEEP_MAX_POINTS 10000000L
+#define WHIRL_SWEEP_ERROR_MAX 256
+
+typedef struct {
+  char key[48];  /* "section.key" */
+  int line;      /* its line in the sweep file */
+  int count;     /* number of values */
+  char **values; /* the values as text (%.17g for log/lin) */
+  double *number; /* each value as a number (booleans 1/0; NaN if not numeric) */
+} whirl_sweep_axis;
+
+typedef struct {
+  char path[1024];   /* the sweep file */
+  char scene[2048];  /* the base scene, resolved against the sweep file's directory */
+  char *text;        /* the sweep file's text (stored in the output, checked on resume) */
+  whirl_sweep_kind kind;
+  int naxes;
+  whirl_sweep_axis axes[WHIRL_SWEEP_MAX_KEYS];
+  long npoints;
+  whirl_scene base; /* the base scene as loaded (not finished) */
+} whirl_sweep;
+
+/* One row of /table. */
+typedef struct {
+  double value[WHIRL_SWEEP_MAX_KEYS]; /* the varied keys' values */
+  double obs[5];                      /* Fz Tz Txy delta dtheta (normalised) */
+  int status;                         /* 0 ok, else whirl's exit code */
+  char error[WHIRL_SWEEP_ERROR_MAX];  /* first line of the message ("" if ok) */
+  double wall_time;                   /* s */
+  long steps;                         /* integrator steps (run), Newton iterations (steady),
+                                       * branch points (continue) */
+} whirl_sweep_row;
+
+int whirl_sweep_load(whirl_sweep *sw, const char *path);
+void whirl_sweep_free(whirl_sweep *sw);
+
+/* Value index of axis k at point i (first axis slowest). */
+int whirl_sweep_index(const whirl_sweep *sw, long i, int k);
+
+/* An estimate of the cost of point i (segments x frames for a run,
+ * segments x (1 + |ln Sp|) for steady states), for scheduling: the
+ * largest first. */
+double whirl_sweep_cost(const whirl_sweep *sw, long i);
+
+/* Compute point i into row.  kind = run: the run's file is written to
+ * tmp_out (its /series is then copied by whirl_sweep_file_row).  A failed
+ * point is WHIRL_OK with row->status != 0; progress may stop a run
+ * (WHIRL_EINTR returned: the point is not done). */
+int whirl_sweep_compute(const whirl_sweep *sw, long i, const char *tmp_out, const char *command,
+                        whirl_progress_fn progress, void *ctx, whirl_sweep_row *row);
+
+/* The output file: written at OUT.part (a fixed name, so that --resume finds
+ * it), flushed after every row, renamed to OUT when every point is done. */
+typedef struct whirl_sweep_file whirl_sweep_file;
+
+/* Create OUT.part (resume = 0; an existing OUT.part is refused) or reopen it
+ * (resume = 1: it must hold this sweep); done[npoints] gets 1 for the rows
+ * already written. */
+int whirl_sweep_file_open(whirl_sweep_file **f, const whirl_sweep *sw, const char *out,
+                          const char *command, int resume, unsigned char *done);
+
+/* Write row i (and, if series_from names a finished run file, its /series
+ * as /points/NNNNNN/series; the file is then removed); flushed. */
+int whirl_sweep_file_row(whirl_sweep_file *f, long i, const whirl_sweep_row *row,
+                         const char *series_from);
+
+/* Close; complete: mark it complete and rename OUT.part to OUT. */
+int whirl_sweep_file_close(whirl_sweep_file *f, int complete);
+
+/* The temporary name of point i's run file beside out (cap >= strlen(out) + 32). */
+void whirl_sweep_point_path(const char *out, long i, char *buf, size_t cap);
+
+#endif
