@@ -45,7 +45,8 @@ typedef struct {
 /* One row of /table. */
 typedef struct {
   double value[WHIRL_SWEEP_MAX_KEYS]; /* the varied keys' values */
-  double obs[5];                      /* Fz Tz Txy delta dtheta (normalised) */
+  double obs[6];                      /* Sp Fz Tz Txy delta dtheta of the state (normalised;
+                                       * Sp: where a continuation's last point landed) */
   int status;                         /* 0 ok, else whirl's exit code */
   char error[WHIRL_SWEEP_ERROR_MAX];  /* first line of the message ("" if ok) */
   double wall_time;                   /* s */

@@ -267,7 +267,9 @@ static int sweep_assign(sweep_file *f, const char *section, const char *name, co
     ax->line = f->line;
     return parse_values(f, ax, value);
   }
-  return fail_at(f, f->line, section, "unknown section (sweep, vary)");
+  char sec[80];
+  snprintf(sec, sizeof sec, "[%.70s]", section);
+  return fail_at(f, f->line, sec, "unknown section (sweep, vary)");
 }
 
 static int sweep_handler(void *user, const char *section, const char *name, const char *value)
@@ -516,11 +518,12 @@ static int compute(const whirl_sweep *sw, long i, const char *tmp_out, const cha
       row->steps = cs.points;
     }
   }
-  row->obs[0] = o.fz;
-  row->obs[1] = o.tz;
-  row->obs[2] = o.txy;
-  row->obs[3] = o.delta;
-  row->obs[4] = o.dtheta;
+  row->obs[0] = o.sp;
+  row->obs[1] = o.fz;
+  row->obs[2] = o.tz;
+  row->obs[3] = o.txy;
+  row->obs[4] = o.delta;
+  row->obs[5] = o.dtheta;
   return WHIRL_OK;
 }
 
@@ -531,7 +534,7 @@ int whirl_sweep_compute(const whirl_sweep *sw, long i, const char *tmp_out, cons
   for (int k = 0; k < sw->naxes; k++) {
     row->value[k] = sw->axes[k].number[whirl_sweep_index(sw, i, k)];
   }
-  for (int m = 0; m < 5; m++) {
+  for (int m = 0; m < 6; m++) {
     row->obs[m] = NAN;
   }
   whirl_scene *sc = malloc(sizeof *sc);
@@ -547,7 +550,7 @@ int whirl_sweep_compute(const whirl_sweep *sw, long i, const char *tmp_out, cons
     return st;
   }
   if (st != WHIRL_OK) {
-    for (int m = 0; m < 5; m++) {
+    for (int m = 0; m < 6; m++) {
       row->obs[m] = NAN;
     }
     row->status = whirl_status_exit_code(st);
@@ -578,7 +581,7 @@ struct whirl_sweep_file {
   hid_t strtype;
 };
 
-static const char *const OBS_NAMES[5] = {"Fz", "Tz", "Txy", "delta", "dtheta"};
+static const char *const OBS_NAMES[6] = {"Sp", "Fz", "Tz", "Txy", "delta", "dtheta"};
 
 static int h5fail(const char *what, const char *path)
 {
@@ -684,10 +687,10 @@ static int create_layout(whirl_sweep_file *f, const char *command)
     strncat(columns, sw->axes[k].key, sizeof columns - strlen(columns) - 2);
     strcat(columns, " ");
   }
-  for (int m = 0; m < 5; m++) {
+  for (int m = 0; m < 6; m++) {
     bad |= make_dataset(g, OBS_NAMES[m], H5T_NATIVE_DOUBLE, n, &nan);
   }
-  strncat(columns, "Fz Tz Txy delta dtheta status error wall_time steps done",
+  strncat(columns, "Sp Fz Tz Txy delta dtheta status error wall_time steps done",
           sizeof columns - strlen(columns) - 1);
   bad |= make_dataset(g, "status", H5T_NATIVE_INT, n, &fill_status);
   bad |= make_dataset(g, "error", f->strtype, n, fill_err);
@@ -870,7 +873,7 @@ int whirl_sweep_file_row(whirl_sweep_file *f, long i, const whirl_sweep_row *row
   for (int k = 0; k < sw->naxes; k++) {
     bad |= write_at(f->file, sw->axes[k].key, H5T_NATIVE_DOUBLE, h, &row->value[k]);
   }
-  for (int m = 0; m < 5; m++) {
+  for (int m = 0; m < 6; m++) {
     bad |= write_at(f->file, OBS_NAMES[m], H5T_NATIVE_DOUBLE, h, &row->obs[m]);
   }
   char err[WHIRL_SWEEP_ERROR_MAX] = {0};

@@ -5,6 +5,7 @@
 
 #include <arpack/arpack.h>
 #include <math.h>
+#include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -17,6 +18,12 @@ typedef struct {
   int col;            /* its column in z; the imaginary part in col + 1 */
   int conj;           /* the vector is z_col - i z_{col+1} */
 } ritz;
+
+/* ARPACK keeps its state between the reverse-communication calls of one
+ * solve in Fortran SAVE variables (and its timing/debug common blocks):
+ * one solve at a time in the process (whirl sweep's threads; found by a
+ * crash, double free, with -j 2 on kind = continue).  Not a hot path. */
+static pthread_mutex_t arpack_lock = PTHREAD_MUTEX_INITIALIZER;
 
 static int by_modulus(const void *a, const void *b)
 {
@@ -87,7 +94,7 @@ int whirl_eigen_nearest(const whirl_eigen_problem *p, int nev, whirl_eigen_pair 
   double *w = malloc(4 * (size_t)n * sizeof *w);
   a_int *select = calloc((size_t)ncv, sizeof *select);
   ritz *rz = malloc((size_t)(nev + 1) * sizeof *rz);
-  int st = WHIRL_OK, calls = 0, iters = 0;
+  int st = WHIRL_OK, calls = 0, iters = 0, locked = 0;
   if (!resid || !v || !workd || !workl || !z || !dr || !di || !workev || !w || !select || !rz) {
     st = whirl_error_set(WHIRL_ENOMEM, "eigen: no memory for %d vectors of %d", ncv, n);
     goto done;
@@ -103,6 +110,8 @@ int whirl_eigen_nearest(const whirl_eigen_problem *p, int nev, whirl_eigen_pair 
     st = whirl_error_set(WHIRL_ENUMERIC, "eigen: the shift-invert operator failed");
     goto done;
   }
+  pthread_mutex_lock(&arpack_lock);
+  locked = 1;
   a_int iparam[11] = {0}, ipntr[14] = {0}, ido = 0, info = 1;
   iparam[0] = 1; /* exact shifts */
   iparam[2] = EIGEN_MAXIT;
@@ -130,6 +139,8 @@ int whirl_eigen_nearest(const whirl_eigen_problem *p, int nev, whirl_eigen_pair 
   a_int ierr = 0;
   dneupd_c(1, "A", select, dr, di, z, n, p->sigma, 0, workev, "I", n, "LM", nev, tol, resid, ncv,
            v, n, iparam, ipntr, workd, workl, lworkl, &ierr);
+  pthread_mutex_unlock(&arpack_lock); /* what follows is ours alone */
+  locked = 0;
   const int nconv = (int)iparam[4] < nev + 1 ? (int)iparam[4] : nev + 1;
   if (ierr != 0 || nconv < nev) {
     st = whirl_error_set(WHIRL_ENUMERIC, "eigen: ARPACK dneupd info %d (%d of %d converged)",
@@ -171,6 +182,9 @@ int whirl_eigen_nearest(const whirl_eigen_problem *p, int nev, whirl_eigen_pair 
   }
   *count = m;
 done:
+  if (locked) {
+    pthread_mutex_unlock(&arpack_lock);
+  }
   if (stats) {
     stats->op_calls = calls;
     stats->restarts = iters;
