@@ -15,6 +15,7 @@
 
 #include "whirl/continuation.h"
 #include "whirl/error.h"
+#include "whirl/h5.h"
 #include "whirl/outpath.h"
 #include "whirl/steady.h"
 #include "whirl/sweep.h"
@@ -720,6 +721,13 @@ int whirl_sweep_file_open(whirl_sweep_file **out, const whirl_sweep *sw, const c
                           const char *command, int resume, unsigned char *done)
 {
   *out = NULL;
+  /* whirl's HDF5 module first, in this thread, before any worker: its
+   * one-time set-up (H5dont_atexit before the library's first use) is a
+   * plain static flag that two workers' first files would race on (found
+   * by make tsan) */
+  double unused;
+  (void)whirl_h5_read_attr_double(path, "/", "complete", &unused);
+  whirl_error_clear();
   H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
   whirl_sweep_file *f = calloc(1, sizeof *f);
   if (f == NULL) {
@@ -735,12 +743,13 @@ int whirl_sweep_file_open(whirl_sweep_file **out, const whirl_sweep *sw, const c
   const int exists = lstat(f->part, &st) == 0;
   if (!resume) {
     if (exists) {
+      const int st0 = whirl_error_set(WHIRL_EINVAL,
+                                      "%s: the partial output of an interrupted sweep: --resume "
+                                      "to continue it, or remove it",
+                                      f->part);
       H5Tclose(f->strtype);
       free(f);
-      return whirl_error_set(WHIRL_EINVAL,
-                             "%s: the partial output of an interrupted sweep: --resume to "
-                             "continue it, or remove it",
-                             f->part);
+      return st0;
     }
     f->file = H5Fcreate(f->part, H5F_ACC_EXCL, H5P_DEFAULT, H5P_DEFAULT);
     if (f->file < 0 || create_layout(f, command) != 0 || H5Fflush(f->file, H5F_SCOPE_LOCAL) < 0) {
@@ -756,10 +765,11 @@ int whirl_sweep_file_open(whirl_sweep_file **out, const whirl_sweep *sw, const c
     return WHIRL_OK;
   }
   if (!exists || !S_ISREG(st.st_mode)) {
+    const int st0 = whirl_error_set(WHIRL_EINVAL, "--resume %s: no partial output %s to resume",
+                                    path, f->part);
     H5Tclose(f->strtype);
     free(f);
-    return whirl_error_set(WHIRL_EINVAL, "--resume %s: no partial output %s to resume", path,
-                           f->part);
+    return st0;
   }
   f->file = H5Fopen(f->part, H5F_ACC_RDWR, H5P_DEFAULT);
   char *text = f->file >= 0 ? read_attr_string(f->file, "sweep") : NULL;
