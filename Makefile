@@ -201,7 +201,7 @@ export WHIRL_PC
 
 # The man page from `whirl --help` and `--version` (help2man), with every
 # command's --help as a section of its own.
-CMDS := linear steady continue run
+CMDS := linear steady continue run sweep
 $(BUILD)/whirl.1: $(BIN) Makefile
 	@mkdir -p $(dir $@)
 	$(Q)for c in $(CMDS); do \
