@@ -76,6 +76,10 @@ expect "-j 0: exit 2" 2 $BIN sweep "$TMPD/s.ini" -o "$TMPD/bad.h5" -j 0
 # parameters given as options (L/a = 0.05/435e-6; rod-sp10.ini has no twist)
 expect "steady sweep -j 1" 0 $BIN sweep "$TMPD/s.ini" -o "$TMPD/s1.h5" -j 1
 grep_out "summary TSV" '^6	6	6	0$'
+# the costliest first: cost N (1 + |ln Sp|), ties by index: Sp 1000 (points
+# 2, 5), then Sp 31.6 (1, 4), then Sp 1 (0, 3)
+order=$(sed -n 's/^point=\([0-9]*\) .*/\1/p' "$ERR" | tr '\n' ' ')
+[ "$order" = "2 5 1 4 0 3 " ] && ok "largest points first" || bad "largest points first" "order $order"
 expect "steady sweep -j 2" 0 $BIN sweep "$TMPD/s.ini" -o "$TMPD/s2.h5" -j 2
 cmp_tables "steady: -j 1 = -j 2 bit for bit" "$TMPD/s1.h5" "$TMPD/s2.h5" 0
 expect "whirl steady at psi 22, Sp 1000^(1/2)" 0 $BIN steady --psi 22 --sp 31.622776601683793 \
