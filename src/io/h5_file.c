@@ -16,6 +16,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <threads.h>
 #include <unistd.h>
 
 #define REASON_MAX 256
@@ -25,17 +26,16 @@ static void release_reserve(whirl_h5 *h);
 /* ---- errors ------------------------------------------------------------ */
 
 /* HDF5 would print its error stack to stderr on every failure. */
+static void dont_atexit(void) { (void)H5dont_atexit(); }
+
 int whirl_h5i_quiet(void)
 {
   /* no library cleanup at exit: a file whose close failed (a write error
    * HDF5 could not flush, e.g. a file-size limit) stays a half-closed
    * identifier that HDF5's exit handler would crash on (exit 139).  Only
    * effective before the library's first use, harmless after. */
-  static int once = 0;
-  if (!once) {
-    once = 1;
-    (void)H5dont_atexit();
-  }
+  static once_flag once = ONCE_FLAG_INIT; /* threads of a sweep call it too */
+  call_once(&once, dont_atexit);
   if (H5Eset_auto2(H5E_DEFAULT, NULL, NULL) < 0) {
     WHIRL_FAIL(WHIRL_EIO, "HDF5: cannot switch off automatic error printing");
   }
