@@ -84,7 +84,7 @@ expect "steady sweep -j 2" 0 $BIN sweep "$TMPD/s.ini" -o "$TMPD/s2.h5" -j 2
 cmp_tables "steady: -j 1 = -j 2 bit for bit" "$TMPD/s1.h5" "$TMPD/s2.h5" 0
 expect "whirl steady at psi 22, Sp 1000^(1/2)" 0 $BIN steady --psi 22 --sp 31.622776601683793 \
   --segments 12 --no-twist --slenderness "$(awk 'BEGIN { printf "%.17g", 0.05 / 435e-6 }')"
-sed -n 2p "$OUT" | cut -f1-6 | tr '\t' '\n' >"$TMPD/ref"
+table | sed -n 2p | cut -f1-6 | tr '\t' '\n' >"$TMPD/ref"
 # the same Newton solve from the same start: agreement to rounding, 1e-9
 # relative (point 4 = psi 22 (second value), Sp 31.6 (second value))
 if $PY - "$TMPD/s1.h5" "$TMPD/ref" >"$TMPD/cmp" 2>&1 <<'EOF'

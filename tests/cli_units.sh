@@ -61,6 +61,10 @@ units "run rod"
 # a finished file: --resume prints its observables, same # lines
 expect "run --resume" 0 $BIN run --resume "$TMPD/r.h5"; units "run --resume"
 
+case_of sweep
+printf '[sweep]\nscene = %s/scenes/rod-sp10.ini\nkind = steady\n[vary]\ndrive.sp = 1, 2\nrod.segments = 10\n' "$PWD" >"$TMPD/sw.ini"
+expect "sweep" 0 $BIN sweep "$TMPD/sw.ini" -o "$TMPD/sw.h5" -j 1; units "sweep"
+
 # every command of whirl --help has a case above
 $BIN --help | awk '/^Commands:/ { on = 1; next } on && /^  [a-z]/ { print $1 } on && /^$/ { exit }' >"$TMPD/cmds"
 [ -s "$TMPD/cmds" ] && ok "whirl --help lists commands" || bad "commands" "none found in whirl --help"

@@ -29,6 +29,7 @@
 #include "whirl/error.h"
 #include "whirl/outpath.h"
 #include "whirl/sweep.h"
+#include "whirl/tsv.h"
 
 static volatile sig_atomic_t caught = 0;
 
@@ -528,7 +529,8 @@ int whirl_cmd_sweep(int argc, char **argv)
               ntodo - t.written);
       rc = caught == SIGTERM ? 143 : 130;
     } else {
-      printf("points\tcomputed\tok\tfailed\n%ld\t%ld\t%ld\t%ld\n", sw->npoints, t.written, ok,
+      whirl_tsv_header(stdout, "points\tcomputed\tok\tfailed");
+      printf("%ld\t%ld\t%ld\t%ld\n", sw->npoints, t.written, ok,
              t.failed);
       fprintf(stderr, "output=%s\n", out);
       if (t.failed > 0) {

@@ -38,6 +38,11 @@ static const struct {
     {"psi_deg", NULL, "deg"},
     {"E_c", NULL, "delta_o/L"},
     {"Sp_c", NULL, "omega eta_perp L^4 / kappa"},
+    /* whirl sweep */
+    {"points", NULL, "count (the points of the sweep file)"},
+    {"computed", NULL, "count (points computed by this call; a resumed sweep skips done ones)"},
+    {"ok", NULL, "count (points with status 0)"},
+    {"failed", NULL, "count (points with a nonzero status: /table error says why)"},
     /* whirl linear --shape */
     {"t", NULL, "t omega / (2 pi) (periods)"},
     {"s", NULL, "s/L (arclength from the anchor)"},
