@@ -39,8 +39,11 @@ static int linear_branch(const cli_problem *pb, int folds_only)
 {
   whirl_observables f[16];
   int nf = 0;
-  int st = whirl_linear_folds(pb->psi, pb->eccentricity, pb->ratio, pb->sp.min, pb->sp.max, f, 16,
-                              &nf);
+  /* psi = 0 and E = 0: the straight filament, all observables 0, no folds */
+  int st = pb->psi == 0 && pb->eccentricity == 0
+               ? WHIRL_OK
+               : whirl_linear_folds(pb->psi, pb->eccentricity, pb->ratio, pb->sp.min,
+                                    pb->sp.max, f, 16, &nf);
   if (st != WHIRL_OK) {
     fprintf(stderr, "whirl continue: %s\n", whirl_error_message());
     return whirl_status_exit_code(st);

@@ -45,9 +45,6 @@ int cli_problem_check(const cli_spec *spec, cli_problem *pb)
                      pb->slenderness);
     }
   }
-  if (pb->psi == 0 && pb->eccentricity == 0) {
-    return cli_bad(spec, "--psi", "psi = 0 and E = 0: the filament does not deform; give one");
-  }
   return 0;
 }
 
@@ -56,6 +53,10 @@ int cli_problem_rod(const cli_spec *spec, const cli_problem *pb, int segments, i
 {
   if (segments < 2 || segments > 100000) {
     return cli_bad(spec, "--segments", "%d: need 2 <= N <= 100000", segments);
+  }
+  if (!twist && pb->psi == 0 && pb->eccentricity == 0) {
+    return cli_bad(spec, "--psi", "psi = 0 and E = 0 without twist: the filament does not move; "
+                                  "give one, or keep the twist (the twirling state)");
   }
   const double g = log(pb->slenderness);
   *rp = (whirl_rod_params){segments,         twist, pb->ratio, pb->psi, pb->eccentricity,
