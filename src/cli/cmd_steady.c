@@ -2,19 +2,26 @@
  *
  *   whirl steady --psi DEG --slenderness L_OVER_A [--drag-ratio R]
  *                --eccentricity E --sp MIN:MAX:COUNT --segments N [--no-twist]
+ *                [--accuracy REL] [-o OUT.h5]
  *
  * With twist (the default) the twist stiffness is kappa/(1 + nu), nu = 1/2,
  * and the spin drag zeta_r/(eta_perp L^2) = (a/L)^2 (ln(L/a) + 1/2).
  *
  * Prints the columns of `whirl linear` for the rod's steady states, walking
- * Sp upward and starting each Newton solve from the last state. */
+ * Sp upward and starting each Newton solve from the last state.  With
+ * --accuracy the number of segments is chosen (whirl/accuracy.h); with -o
+ * the states are written (whirl/states.h, docs/output.md "Steady states"). */
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "cli/commands.h"
 #include "cli/problem.h"
+#include "whirl/accuracy.h"
+#include "whirl/outpath.h"
 #include "whirl/stability.h"
+#include "whirl/states.h"
 #include "whirl/error.h"
 #include "whirl/linear.h"
 #include "whirl/steady.h"
@@ -32,7 +39,15 @@ static void print_stats(const whirl_steady *sd)
  * or the amplitudes of *txy at one Sp.  Each state comes from the rod at
  * rest along z by the homotopy of whirl_steady_pinned; then its stability
  * under the prescribed couple (whirl_stability_rate). */
-static int steady_a(const whirl_rod_params *rp, const cli_problem *pb, const cli_range *txy)
+static const whirl_states_column a_cols[5] = {
+    {"tilt_deg", "deg", "tilt from z of the tangent at the pin"},
+    {"Txy_applied", "kappa/L", "the applied transverse couple's amplitude"},
+    {"growth", "1/tau", "growth rate of the precession the pin lets loose"},
+    {"frequency", "1/tau", "its frequency"},
+    {"stable", "1", "0 when the precession grows, 1 when it decays, 2 below the rounding level"}};
+
+static int steady_a(const whirl_rod_params *rp, const cli_problem *pb, const cli_range *txy,
+                    whirl_states *sts)
 {
   whirl_steady *sd = whirl_steady_alloc(rp);
   if (sd == NULL) {
@@ -71,19 +86,111 @@ static int steady_a(const whirl_rod_params *rp, const cli_problem *pb, const cli
     }
     extra[4] = stable;
     whirl_tsv_observables_row(stdout, &o, extra, 5);
+    if (sts != NULL && whirl_states_add(sts, rod, whirl_steady_state(sd), &o, extra) != WHIRL_OK) {
+      fflush(stdout);
+      fprintf(stderr, "whirl steady: %s\n", whirl_error_message());
+      whirl_steady_free(sd);
+      return 1;
+    }
   }
   print_stats(sd);
   whirl_steady_free(sd);
   return 0;
 }
 
+static const whirl_states_column acc_cols[6] = {
+    {"segments", "1", "segments N of the finest resolution (--accuracy)"},
+    {"err_Fz", "1", "estimated relative error of Fz (docs/model.md, Accuracy)"},
+    {"err_Tz", "1", "estimated relative error of Tz"},
+    {"err_Txy", "1", "estimated relative error of Txy"},
+    {"err_delta", "1", "estimated relative error of delta"},
+    {"err_dtheta", "1", "estimated error of dtheta relative to max(|dtheta|, 0.01 rad)"}};
+
+static int fail_run(whirl_steady *sd)
+{
+  fflush(stdout);
+  fprintf(stderr, "whirl steady: %s\n", whirl_error_message());
+  whirl_steady_free(sd);
+  return 1;
+}
+
+/* Actuation B (the clamp at a prescribed rate) at --segments N. */
+static int steady_b(const whirl_rod_params *rp, const cli_problem *pb, whirl_states *sts)
+{
+  whirl_steady *sd = whirl_steady_alloc(rp);
+  if (sd == NULL) {
+    fprintf(stderr, "whirl steady: cannot allocate the rod (N = %d)\n", rp->segments);
+    return 1;
+  }
+  whirl_tsv_observables_header(stdout, NULL);
+  for (int i = 0; i < pb->sp.count; i++) {
+    whirl_observables o;
+    if (whirl_steady_goto(sd, cli_range_value(&pb->sp, i)) != WHIRL_OK) {
+      return fail_run(sd);
+    }
+    whirl_steady_observables(sd, &o);
+    whirl_tsv_observables_row(stdout, &o, NULL, 0);
+    if (sts != NULL &&
+        whirl_states_add(sts, whirl_steady_rod(sd), whirl_steady_state(sd), &o, NULL) != WHIRL_OK) {
+      return fail_run(sd);
+    }
+  }
+  print_stats(sd);
+  whirl_steady_free(sd);
+  return 0;
+}
+
+/* Actuation B with --accuracy: N doubled from 25 up to 6400, the hardest
+ * point of the sweep choosing it (whirl_accuracy_sweep). */
+static int steady_accuracy(const whirl_rod_params *rp, const cli_problem *pb, double rel,
+                           whirl_states **sts)
+{
+  const int count = pb->sp.count;
+  double *sp = malloc((size_t)count * sizeof *sp);
+  double *err = malloc((size_t)count * WHIRL_ACCURACY_NOBS * sizeof *err);
+  whirl_observables *best = malloc((size_t)count * sizeof *best);
+  if (sp == NULL || err == NULL || best == NULL) {
+    free(sp);
+    free(err);
+    free(best);
+    fprintf(stderr, "whirl steady: no memory for %d points\n", count);
+    return 1;
+  }
+  for (int i = 0; i < count; i++) {
+    sp[i] = cli_range_value(&pb->sp, i);
+  }
+  int n = 0;
+  int st = whirl_accuracy_sweep(rp, sp, count, rel, 25, 6400, best, err, &n, sts, acc_cols, 6);
+  if (st == WHIRL_OK) {
+    whirl_tsv_observables_header(stdout, "segments\terr_Fz\terr_Tz\terr_Txy\terr_delta\terr_dtheta");
+    for (int i = 0; i < count; i++) {
+      double extra[6] = {n};
+      for (int j = 0; j < WHIRL_ACCURACY_NOBS; j++) {
+        extra[1 + j] = err[(size_t)i * WHIRL_ACCURACY_NOBS + (size_t)j];
+      }
+      whirl_tsv_observables_row(stdout, &best[i], extra, 6);
+      if (sts != NULL && *sts != NULL) {
+        (void)whirl_states_set_row(*sts, i, &best[i], extra); /* i < count: cannot fail */
+      }
+    }
+    fprintf(stderr, "segments=%d\n", n);
+  } else {
+    fprintf(stderr, "whirl steady: --accuracy: %s\n", whirl_error_message());
+  }
+  free(sp);
+  free(err);
+  free(best);
+  return st == WHIRL_OK ? 0 : 1;
+}
+
 int whirl_cmd_steady(int argc, char **argv)
 {
   cli_problem pb;
   int segments = 100, no_twist = 0;
-  const char *actuation = "speed";
+  double accuracy = 0;
+  const char *actuation = "speed", *out = NULL;
   cli_range txy = {0, 0, 0, 0};
-  cli_opt opts[CLI_PROBLEM_NOPTS + 4];
+  cli_opt opts[CLI_PROBLEM_NOPTS + 6];
   cli_problem_init(&pb, opts, "0.1:1e4:50");
   opts[CLI_PROBLEM_NOPTS] = (cli_opt){"--segments", "N", "-", "100",
                                       "segments of the discrete rod", OPT_INT, &segments, 0};
@@ -102,11 +209,24 @@ int whirl_cmd_steady(int argc, char **argv)
                 "with --actuation A: sweep the amplitude T_xy (over kappa/L, log-spaced) at one "
                 "--sp instead of matching --psi",
                 OPT_RANGE, &txy, 0};
+  opts[CLI_PROBLEM_NOPTS + 4] =
+      (cli_opt){"--accuracy", "REL", "-", "",
+                "choose the segments (N = 25, 50, ... up to 6400, one N for the sweep) so that "
+                "every printed observable's estimated relative error is <= REL; prints the "
+                "Richardson-extrapolated values and the columns segments err_Fz err_Tz err_Txy "
+                "err_delta err_dtheta (dtheta's relative to max(|dtheta|, 0.01 rad)); exit 1 if "
+                "N = 6400 does not meet REL",
+                OPT_DOUBLE, &accuracy, 0};
+  opts[CLI_PROBLEM_NOPTS + 5] =
+      (cli_opt){"-o", "OUT.h5", "-", "",
+                "also write the states (shapes, tension, twist, the columns) to OUT.h5 and "
+                "OUT.xmf (docs/output.md, Steady states)",
+                OPT_STRING, &out, 0};
   cli_spec spec = {"steady", "whirl steady [options]",
                    "Steady rotating states of the geometrically exact rod (Newton's method in the\n"
                    "frame turning with the clamp).  Prints Sp, Fz, Tz, Txy, delta, dtheta as TSV,\n"
                    "normalised as in docs/conventions.md, walking Sp upward.",
-                   opts, CLI_PROBLEM_NOPTS + 4, 0, 0, {0}};
+                   opts, CLI_PROBLEM_NOPTS + 6, 0, 0, {0}};
   int st = cli_parse(&spec, argc, argv);
   if (st != 0) {
     return st == 1 ? 0 : 2;
@@ -131,28 +251,49 @@ int whirl_cmd_steady(int argc, char **argv)
   if (txy.parts > 0 && (pb.sp.parts != 1 || !(txy.min > 0))) {
     return cli_bad(&spec, "--txy", "needs one --sp value and amplitudes > 0");
   }
+  const int acc = cli_find(&spec, "--accuracy")->given;
+  if (acc && !(accuracy > 0 && accuracy < 1)) {
+    return cli_bad(&spec, "--accuracy", "%g: give a relative error in (0, 1)", accuracy);
+  }
+  if (acc && act_a) {
+    return cli_bad(&spec, "--accuracy", "not with --actuation A");
+  }
+  if (acc && cli_find(&spec, "--segments")->given) {
+    return cli_bad(&spec, "--accuracy", "chooses the segments itself: not with --segments");
+  }
   if (act_a) {
     rp.psi = 0; /* the pinned rod at rest stands along z */
-    return steady_a(&rp, &pb, txy.parts > 0 ? &txy : NULL);
   }
-  whirl_steady *sd = whirl_steady_alloc(&rp);
-  if (sd == NULL) {
-    fprintf(stderr, "whirl steady: cannot allocate the rod (N = %d)\n", segments);
+  /* the output is checked and locked before any computation */
+  if (out != NULL && (st = whirl_outpath_claim("-o", out, WHIRL_OUTPATH_XMF, NULL, 0)) != WHIRL_OK) {
+    fprintf(stderr, "whirl steady: %s\n", whirl_error_message());
+    return whirl_status_exit_code(st);
+  }
+  whirl_states *sts = NULL;
+  if (out != NULL && !acc &&
+      (sts = whirl_states_alloc(&rp, act_a ? a_cols : NULL, act_a ? 5 : 0)) == NULL) {
+    whirl_outpath_release(out);
+    fprintf(stderr, "whirl steady: no memory for the states\n");
     return 1;
   }
-  whirl_tsv_observables_header(stdout, NULL);
-  for (int i = 0; i < pb.sp.count; i++) {
-    whirl_observables o;
-    if ((st = whirl_steady_goto(sd, cli_range_value(&pb.sp, i))) != WHIRL_OK) {
-      fflush(stdout);
-      fprintf(stderr, "whirl steady: %s\n", whirl_error_message());
-      whirl_steady_free(sd);
-      return 1;
-    }
-    whirl_steady_observables(sd, &o);
-    whirl_tsv_observables_row(stdout, &o, NULL, 0);
+  if (act_a) {
+    st = steady_a(&rp, &pb, txy.parts > 0 ? &txy : NULL, sts);
+  } else if (acc) {
+    st = steady_accuracy(&rp, &pb, accuracy, out != NULL ? &sts : NULL);
+  } else {
+    st = steady_b(&rp, &pb, sts);
   }
-  print_stats(sd);
-  whirl_steady_free(sd);
-  return 0;
+  if (st == 0 && out != NULL) {
+    if (whirl_states_write(sts, out, whirl_cli_command_line(), 1 / pb.slenderness) != WHIRL_OK) {
+      fprintf(stderr, "whirl steady: %s\n", whirl_error_message());
+      st = 1;
+    } else {
+      fprintf(stderr, "output=%s\n", out);
+    }
+  }
+  whirl_states_free(sts);
+  if (out != NULL) {
+    whirl_outpath_release(out);
+  }
+  return st;
 }

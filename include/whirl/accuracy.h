@@ -1,0 +1,55 @@
+/* whirl/accuracy.h: the number of segments chosen for a requested accuracy
+ * (whirl steady --accuracy, whirl continue --accuracy; docs/model.md,
+ * "Accuracy").
+ *
+ * The discrete rod is second order in ds = 1/N: f_N = f + C/N^2 + O(N^-p'),
+ * p' > 2.  From three resolutions N/4, N/2, N (values f1, f2, f3; d1 = f2 -
+ * f1, d2 = f3 - f2) the Richardson values R1 = f2 + d1/3, R2 = f3 + d2/3
+ * remove the N^-2 term.  The observed order p = log2(d1/d2) tells whether
+ * the values are in the asymptotic range:
+ *   - 1.5 <= p <= 2.5: the best value is R2, and its error estimate
+ *     |R1 - R2|/3: with the remainder O(N^-p'), R1 - R2 = (2^p' - 1)(R2 - f),
+ *     so |R2 - f| = |R1 - R2|/(2^p' - 1) <= |R1 - R2|/3 for any p' >= 2 (a
+ *     bound that does not need p' itself: for p' = 3 or 4 it overestimates
+ *     by 7/3 or 5);
+ *   - otherwise (before the asymptotic range, or differences at the
+ *     rounding level): the best value is f3 and its estimate |d2|, the
+ *     bound |f3 - f| <= |d2|/(2^p - 1) for any order p >= 1.
+ * The relative error of an observable is its estimate over max(|value|,
+ * floor): floor 1e-12 for Fz, Tz, Txy, delta (only exact zeros, such as
+ * psi = 0, meet it) and WHIRL_ACCURACY_DTHETA_FLOOR rad for dtheta, an angle
+ * that passes through zero (below 0.01 rad its error is absolute). */
+#ifndef WHIRL_ACCURACY_H
+#define WHIRL_ACCURACY_H
+
+#include "whirl/observables.h"
+#include "whirl/rod.h"
+#include "whirl/states.h"
+
+#define WHIRL_ACCURACY_DTHETA_FLOOR 1e-2
+
+enum { WHIRL_ACCURACY_NOBS = 5 }; /* Fz Tz Txy delta dtheta */
+
+/* Best values and relative error estimates (Fz Tz Txy delta dtheta) of one
+ * point from its observables at N/4 (o1), N/2 (o2), N (o3), as above.
+ * best->sp = o3->sp. */
+void whirl_accuracy_estimate(const whirl_observables *o1, const whirl_observables *o2,
+                             const whirl_observables *o3, whirl_observables *best,
+                             double err[WHIRL_ACCURACY_NOBS]);
+
+/* Sweep: steady states of the rod p (p->segments ignored) at the count
+ * values sp[] (walked in order, whirl_steady_goto), at N = n_start, 2
+ * n_start, 4 n_start, ... until every point's every relative error estimate
+ * is <= rel (the hardest point chooses one N for the whole sweep), or N
+ * would pass n_max: WHIRL_ENUMERIC, the message naming the worst point and
+ * observable.  A resolution whose sweep fails (Newton) restarts the chain
+ * of three above it.  Out: best[count], err[count x 5], *segments (the
+ * finest N), and with states != NULL, *states: the states at that N with
+ * the best values (the caller frees them; extra columns as given, their
+ * values set by the caller: zeros until then). */
+int whirl_accuracy_sweep(const whirl_rod_params *p, const double *sp, int count, double rel,
+                         int n_start, int n_max, whirl_observables *best, double *err,
+                         int *segments, whirl_states **states,
+                         const whirl_states_column *extra, int nextra);
+
+#endif
