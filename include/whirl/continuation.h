@@ -24,6 +24,8 @@ typedef struct {
                    resolved (whirl_stability_torque) */
   int fold;     /* 1: a fold point (local extremum of Tz) */
   double lead;  /* the eigenvalue of largest real part found (units 1/tau) */
+  whirl_rod *rod;  /* the rod, and the point's state y (whirl_rod_size values): valid */
+  const double *y; /* during the callback only (e.g. for whirl/states.h) */
 } whirl_branch_point;
 
 /* Called for every accepted point (fold == 0) and every fold (fold == 1),

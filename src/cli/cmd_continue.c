@@ -3,10 +3,11 @@
  *
  *   whirl continue --psi DEG --slenderness L_OVER_A [--drag-ratio R]
  *                  --eccentricity E --segments N [--no-twist] [--linear]
- *                  [--sp MIN:MAX] [--folds]
+ *                  [--sp MIN:MAX] [--folds] [-o OUT.h5]
  *
  * Columns: those of whirl steady, and `stable` (1 stable under torque
- * control, 0 not; a fold row is marginal and has 0). */
+ * control, 0 not; a fold row is marginal and has 0).  With -o the printed
+ * states are written too (whirl/states.h, docs/output.md "Steady states"). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -16,11 +17,19 @@
 #include "whirl/continuation.h"
 #include "whirl/error.h"
 #include "whirl/linear.h"
+#include "whirl/outpath.h"
+#include "whirl/states.h"
 #include "whirl/tsv.h"
 
 typedef struct {
   int folds_only;
+  whirl_states *sts; /* -o: the printed states, or NULL */
 } print_ctx;
+
+static const whirl_states_column cont_cols[2] = {
+    {"stable", "1", "1 if linearly stable under a constant axial torque (actuation B), 0 if not "
+                    "(and at a fold), 2 not resolved"},
+    {"fold", "1", "1 for a fold of Tz(Sp), 0 for a point of the branch"}};
 
 static int print_point(void *ctx, const whirl_branch_point *pt)
 {
@@ -30,6 +39,10 @@ static int print_point(void *ctx, const whirl_branch_point *pt)
   }
   const double st = pt->stable;
   whirl_tsv_observables_row(stdout, &pt->obs, &st, 1);
+  if (pc->sts != NULL) {
+    const double ex[2] = {pt->stable, pt->fold};
+    return whirl_states_add(pc->sts, pt->rod, pt->y, &pt->obs, ex) != WHIRL_OK;
+  }
   return 0;
 }
 
@@ -77,7 +90,8 @@ int whirl_cmd_continue(int argc, char **argv)
 {
   cli_problem pb;
   int segments = 100, no_twist = 0, linear = 0, folds = 0;
-  cli_opt opts[CLI_PROBLEM_NOPTS + 4];
+  const char *out = NULL;
+  cli_opt opts[CLI_PROBLEM_NOPTS + 5];
   cli_problem_init(&pb, opts, "0.1:1e4");
   pb.sp.parts = 2;
   opts[4].help = "Sperm numbers, MIN:MAX, traced from MIN to MAX";
@@ -92,11 +106,16 @@ int whirl_cmd_continue(int argc, char **argv)
                                           &linear, 0};
   opts[CLI_PROBLEM_NOPTS + 3] = (cli_opt){"--folds", NULL, "-", "",
                                           "print only the folds of Tz(Sp)", OPT_FLAG, &folds, 0};
+  opts[CLI_PROBLEM_NOPTS + 4] =
+      (cli_opt){"-o", "OUT.h5", "-", "",
+                "also write the printed states (shapes, tension, twist, the columns and `fold`) "
+                "to OUT.h5 and OUT.xmf (docs/output.md, Steady states)",
+                OPT_STRING, &out, 0};
   cli_spec spec = {"continue", "whirl continue [options]",
                    "Steady rotating states traced by pseudo-arclength continuation through the\n"
                    "folds of Tz(Sp); columns Sp Fz Tz Txy delta dtheta stable (stable: 1 if\n"
                    "linearly stable under a constant axial torque, actuation B).",
-                   opts, CLI_PROBLEM_NOPTS + 4, 0, 0, {0}};
+                   opts, CLI_PROBLEM_NOPTS + 5, 0, 0, {0}};
   int st = cli_parse(&spec, argc, argv);
   if (st != 0) {
     return st == 1 ? 0 : 2;
@@ -115,18 +134,47 @@ int whirl_cmd_continue(int argc, char **argv)
   if ((st = cli_problem_rod(&spec, &pb, segments, !no_twist, &rp)) != 0) {
     return st;
   }
-  whirl_tsv_observables_header(stdout, "stable");
+  if (linear && out != NULL) {
+    return cli_bad(&spec, "-o", "not with --linear (its shapes: whirl linear --shape -o)");
+  }
   if (linear) {
+    whirl_tsv_observables_header(stdout, "stable");
     return linear_branch(&pb, folds);
   }
-  print_ctx pc = {folds};
+  /* the output is checked and locked before any computation */
+  if (out != NULL && (st = whirl_outpath_claim("-o", out, WHIRL_OUTPATH_XMF, NULL, 0)) != WHIRL_OK) {
+    fprintf(stderr, "whirl continue: %s\n", whirl_error_message());
+    return whirl_status_exit_code(st);
+  }
+  print_ctx pc = {folds, NULL};
+  if (out != NULL && (pc.sts = whirl_states_alloc(&rp, cont_cols, 2)) == NULL) {
+    whirl_outpath_release(out);
+    fprintf(stderr, "whirl continue: no memory for the states\n");
+    return 1;
+  }
+  whirl_tsv_observables_header(stdout, "stable");
   whirl_continuation_stats cs;
-  if ((st = whirl_continue(&rp, pb.sp.min, pb.sp.max, print_point, &pc, &cs)) != WHIRL_OK) {
+  st = whirl_continue(&rp, pb.sp.min, pb.sp.max, print_point, &pc, &cs);
+  if (st == WHIRL_OK && pc.sts != NULL && whirl_states_count(pc.sts) < cs.points + cs.folds &&
+      !folds) {
+    st = whirl_error_set(WHIRL_ENOMEM, "continue: the states could not be kept (no memory)");
+  }
+  if (st == WHIRL_OK && out != NULL) {
+    st = whirl_states_write(pc.sts, out, whirl_cli_command_line(), 1 / pb.slenderness);
+  }
+  whirl_states_free(pc.sts);
+  if (out != NULL) {
+    whirl_outpath_release(out);
+  }
+  if (st != WHIRL_OK) {
     fflush(stdout);
     fprintf(stderr, "whirl continue: %s\n", whirl_error_message());
     return whirl_status_exit_code(st);
   }
   fprintf(stderr, "points=%d\nfolds=%d\nnewton_iterations=%d\nrejected_steps=%d\n", cs.points,
           cs.folds, cs.newton_iterations, cs.rejected);
+  if (out != NULL) {
+    fprintf(stderr, "output=%s\n", out);
+  }
   return 0;
 }

@@ -143,6 +143,8 @@ static int emit(cont *c, const double *y, double mu, int fold, whirl_branch_fn f
   const double om = exp(mu);
   whirl_rod_observables(c->rod, om, y, c->yp0, &pt.obs);
   pt.fold = fold;
+  pt.rod = c->rod;
+  pt.y = y;
   const int s = whirl_stability_torque(c->rod, om, y, &pt.lead);
   pt.stable = fold ? 0 : s < 0 ? 2 : s;
   return fn ? fn(ctx, &pt) : 0;
