@@ -175,7 +175,7 @@ static int steady_accuracy(const whirl_rod_params *rp, const cli_problem *pb, do
     }
     fprintf(stderr, "segments=%d\n", n);
   } else {
-    fprintf(stderr, "whirl steady: --accuracy: %s\n", whirl_error_message());
+    fprintf(stderr, "whirl steady: %s\n", whirl_error_message());
   }
   free(sp);
   free(err);
