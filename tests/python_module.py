@@ -133,7 +133,6 @@ for args, kw, prefix in [
          "whirl linear: --eccentricity: "),
         (["linear", "--slenderness", 1.2], dict(slenderness=1.2),
          "whirl linear: --slenderness: "),
-        (["linear", "--psi", 0], dict(psi=0), "whirl linear: --psi: "),
         (["linear", "--sp", "0:1:3"], dict(sp="0:1:3"), "whirl linear: --sp: "),
         (["linear", "--sp", "1:x"], dict(sp="1:x"), "whirl linear: --sp: ")]:
     why = cli_message(args, prefix)
@@ -149,6 +148,15 @@ for args, kw, prefix in [
             ok("error %s: %s" % (kw, e))
         else:
             bad("error %s" % kw, "message %r lacks the command's %r" % (str(e), why))
+# psi = 0, E = 0: accepted as the commands accept it (the twirling rod, the linear zeros)
+same_as_cli("linear psi 0", whirl.linear(psi=0, sp=10), ["linear", "--psi", 0, "--sp", 10])
+same_as_cli("steady psi 0 (twirling)", whirl.steady(psi=0, sp=[100], segments=20),
+            ["steady", "--psi", 0, "--sp", 100, "--segments", 20])
+same_as_cli("continue --linear psi 0", whirl.continuation(sp=(1, 100), psi=0, linear=True),
+            ["continue", "--psi", 0, "--sp", "1:100", "--linear"])
+why = cli_message(["steady", "--psi", 0, "--no-twist", "--sp", 1], "whirl steady: --psi: ")
+raises("steady: psi 0 without twist", lambda: whirl.steady(psi=0, no_twist=True, sp=1),
+       "psi: " + str(why))
 why = cli_message(["steady", "--segments", 1, "--sp", 1], "whirl steady: --segments: ")
 raises("steady: segments = 1", lambda: whirl.steady(segments=1, sp=1), "segments: " + str(why))
 raises("steady: A needs no twist", lambda: whirl.steady(actuation="A", sp=1),

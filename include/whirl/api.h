@@ -17,7 +17,7 @@ typedef struct {
   double slenderness;  /* L/a > e^(1/2): the drag ratio by slender-body drag (unless
                         * drag_ratio > 0) and the rod's spin drag */
   double drag_ratio;   /* eta_par/eta_perp > 0 given directly; 0: from slenderness */
-  double eccentricity; /* delta_o/L >= 0; psi = 0 and E = 0 together are refused */
+  double eccentricity; /* delta_o/L >= 0; psi = 0 and E = 0: refused without twist */
   int segments;        /* the rod's N, 2..100000 (steady, continuation) */
   int twist;           /* the rod: 1 with twist (the commands' default), 0 pure bending */
 } whirl_api_problem;

@@ -59,9 +59,6 @@ int whirl_api_check(const whirl_api_problem *pb)
     WHIRL_FAIL(WHIRL_EINVAL, "slenderness: %g: slender-body drag needs L/a > e^(1/2) = 1.6487",
                pb->slenderness);
   }
-  if (pb->psi_deg == 0 && pb->eccentricity == 0) {
-    WHIRL_FAIL(WHIRL_EINVAL, "psi: psi = 0 and E = 0: the filament does not deform; give one");
-  }
   return WHIRL_OK;
 }
 
@@ -107,6 +104,10 @@ static int rod_of(const whirl_api_problem *pb, whirl_rod_params *rp)
   }
   if (pb->twist != 0 && pb->twist != 1) {
     WHIRL_FAIL(WHIRL_EINVAL, "twist: %d: 0 or 1", pb->twist);
+  }
+  if (!pb->twist && pb->psi_deg == 0 && pb->eccentricity == 0) {
+    WHIRL_FAIL(WHIRL_EINVAL, "psi: psi = 0 and E = 0 without twist: the filament does not move; "
+                             "give one, or keep the twist (the twirling state)");
   }
   const double g = log(pb->slenderness);
   *rp = (whirl_rod_params){pb->segments, pb->twist, ratio_of(pb), psi_rad(pb), pb->eccentricity,
@@ -315,7 +316,9 @@ static int linear_branch(const whirl_api_problem *pb, double sp0, double sp1, br
 {
   whirl_observables f[16];
   int nf = 0, st;
-  if ((st = whirl_linear_folds(psi_rad(pb), pb->eccentricity, ratio_of(pb), sp0, sp1, f, 16,
+  /* psi = 0 and E = 0: the straight filament, all observables 0, no folds */
+  if ((pb->psi_deg != 0 || pb->eccentricity != 0) &&
+      (st = whirl_linear_folds(psi_rad(pb), pb->eccentricity, ratio_of(pb), sp0, sp1, f, 16,
                                &nf)) != WHIRL_OK) {
     return st;
   }
