@@ -140,6 +140,28 @@ done
 $PY -c "import h5py,sys; f=h5py.File(sys.argv[1]); sys.exit(0 if f['/states/fold'][...].sum() >= 1 else 1)" "$TMPD/c.h5" \
   && ok "continue -o: the folds are marked" || bad "continue -o folds" "no fold row"
 
+# the tension (positive when pulled) and the twist are those a run writes: a
+# run of the same rod to its steady state (numerics.steady_tol = 1e-6) and
+# the steady state of the same parameters (L/a = 0.05/435e-6) agree to 1e-5
+# relative (measured 3e-7; the run stops when its rates fall below 1e-6)
+for tw in "" "-twist"; do
+  expect "run rod-experiment$tw to steady" 0 $BIN run scenes/rod-experiment$tw.ini -o "$TMPD/run$tw.h5" --set rod.segments=20
+  nt=$([ -z "$tw" ] && echo --no-twist)
+  expect "steady of the same rod$tw" 0 $BIN steady --psi 15 --slenderness 114.94252873563218 $nt --sp 79.6663776166:79.6663776166:1 --segments 20 -o "$TMPD/st$tw.h5"
+  $PY - "$TMPD/run$tw.h5" "$TMPD/st$tw.h5" <<'PY' && ok "tension$tw and twist as the run's /series" || bad "tension$tw as the run's" "differ"
+import sys, h5py, numpy as np
+r, s = h5py.File(sys.argv[1], "r"), h5py.File(sys.argv[2], "r")
+keys = ["tension"] + (["twist"] if "/series/twist" in r else [])
+for k in keys:
+    a, b = r["/series/" + k][-1], s["/states/" + k][0]
+    e = np.max(np.abs(a - b)) / np.max(np.abs(b))
+    print(k, e)
+    if not e < 1e-5:
+        sys.exit(1)
+sys.exit(0 if ("/states/twist" in s) == ("/series/twist" in r) else 1)
+PY
+done
+
 # output path rules: refused before any computation, nothing written
 mkdir "$TMPD/dir.h5"
 expect "-o a directory is refused" 2 $BIN steady --sp 1:10:2 --segments 10 -o "$TMPD/dir.h5"
