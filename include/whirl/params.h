@@ -65,13 +65,14 @@ void whirl_params_rod_twist(double l_over_a, double poisson, double *twist_stiff
  * if the value is allowed, else why not, written into why[WHIRL_PARAMS_WHY]
  * (the value first: the caller puts its own name of the quantity before it).
  *   psi_deg in [0, 90);  the eccentricity E >= 0 and finite;  L/a finite and
- *   > e^(1/2) (slender-body drag);  psi = 0 and E = 0 not both;  the rod's
+ *   > e^(1/2) (slender-body drag);  psi = 0 and E = 0 not both unless the rod twists
+ *   (the twirling state);  the rod's
  *   segments 2 <= N <= 100000. */
 enum { WHIRL_PARAMS_WHY = 128 };
 const char *whirl_params_check_psi(double psi_deg, char *why);
 const char *whirl_params_check_eccentricity(double ecc, char *why);
 const char *whirl_params_check_slenderness(double l_over_a, char *why);
-const char *whirl_params_check_deforms(double psi_deg, double ecc, char *why);
+const char *whirl_params_check_deforms(double psi_deg, double ecc, int twist, char *why);
 const char *whirl_params_check_segments(int segments, char *why);
 
 #endif

@@ -261,8 +261,9 @@ def fig6(exe, out):
         ax.axhline(sc.E + sc.psi, color="C2", lw=0.8, ls=":")
         ax.axhline(sc.E + math.sin(sc.psi), color="0.5", lw=0.8, ls=":")
         x0 = ax.get_xlim()[0] * 1.3
-        ax.text(x0, sc.E + sc.psi - 0.004, r"$\delta_o/L + \psi$ (linear model, $Sp \to 0$)", va="top",
-                fontsize=8, color="C2")
+        # the two lines lie 0.003 apart: one label above, one below
+        ax.text(x0, sc.E + sc.psi + 0.004, r"$\delta_o/L + \psi$ (linear model, $Sp \to 0$)",
+                va="bottom", fontsize=8, color="C2")
         ax.text(x0, sc.E + math.sin(sc.psi) - 0.004,
                 r"$\delta_o/L + \sin\psi$ (rigidly tilted rod)", va="top", fontsize=8, color="0.4")
     fig.suptitle(r"Seed figure 6: distance of the free end to the axis and wrapping angle, "

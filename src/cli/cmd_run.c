@@ -359,8 +359,13 @@ int whirl_cmd_run(int argc, char **argv)
     return whirl_status_exit_code(st);
   }
   catch_signals();
-  fprintf(stderr, "scene=%s\nmodel=%s\nSp=%.6g\n", sc.source,
-          sc.model == WHIRL_MODEL_ROD ? "rod" : "linear", sc.phys.sp);
+  fprintf(stderr, "scene=%s\nmodel=%s\n", sc.source,
+          sc.model == WHIRL_MODEL_ROD ? "rod" : "linear");
+  if (sc.drive == WHIRL_DRIVE_AXIAL_TORQUE) {
+    fprintf(stderr, "Sp=set by the torque\n"); /* the rate is an unknown of the run */
+  } else {
+    fprintf(stderr, "Sp=%.6g\n", sc.phys.sp);
+  }
   whirl_run_result res;
   progress_state ps = progress_start(&sc, 1);
   st = whirl_run(&sc, no_output ? NULL : path, whirl_cli_command_line(), progress, &ps, &res);

@@ -46,9 +46,6 @@ int cli_problem_check(const cli_spec *spec, cli_problem *pb)
     }
     pb->ratio = whirl_drag_ratio_slender(pb->slenderness);
   }
-  if (whirl_params_check_deforms(pb->psi_deg, pb->eccentricity, why)) {
-    return cli_bad(spec, "--psi", "%s", why);
-  }
   return 0;
 }
 
@@ -58,6 +55,9 @@ int cli_problem_rod(const cli_spec *spec, const cli_problem *pb, int segments, i
   char why[WHIRL_PARAMS_WHY];
   if (whirl_params_check_segments(segments, why)) {
     return cli_bad(spec, "--segments", "%s", why);
+  }
+  if (whirl_params_check_deforms(pb->psi_deg, pb->eccentricity, twist, why)) {
+    return cli_bad(spec, "--psi", "%s", why);
   }
   *rp = (whirl_rod_params){segments, twist, pb->ratio, pb->psi, pb->eccentricity, 0, 0};
   whirl_params_rod_twist(pb->slenderness, WHIRL_POISSON_DEFAULT, &rp->twist_stiffness, &rp->zeta);

@@ -57,9 +57,6 @@ int whirl_api_check(const whirl_api_problem *pb)
   if (whirl_params_check_slenderness(pb->slenderness, why)) {
     WHIRL_FAIL(WHIRL_EINVAL, "slenderness: %s", why);
   }
-  if (whirl_params_check_deforms(pb->psi_deg, pb->eccentricity, why)) {
-    WHIRL_FAIL(WHIRL_EINVAL, "psi: %s", why);
-  }
   return WHIRL_OK;
 }
 
@@ -106,6 +103,9 @@ static int rod_of(const whirl_api_problem *pb, whirl_rod_params *rp)
   }
   if (pb->twist != 0 && pb->twist != 1) {
     WHIRL_FAIL(WHIRL_EINVAL, "twist: %d: 0 or 1", pb->twist);
+  }
+  if (whirl_params_check_deforms(pb->psi_deg, pb->eccentricity, pb->twist, why)) {
+    WHIRL_FAIL(WHIRL_EINVAL, "psi: %s", why);
   }
   *rp = (whirl_rod_params){pb->segments, pb->twist, ratio_of(pb), psi_rad(pb), pb->eccentricity,
                            0, 0};
@@ -314,7 +314,9 @@ static int linear_branch(const whirl_api_problem *pb, double sp0, double sp1, br
 {
   whirl_observables f[16];
   int nf = 0, st;
-  if ((st = whirl_linear_folds(psi_rad(pb), pb->eccentricity, ratio_of(pb), sp0, sp1, f, 16,
+  /* psi = 0 and E = 0: the straight filament, all observables 0, no folds */
+  if ((pb->psi_deg != 0 || pb->eccentricity != 0) &&
+      (st = whirl_linear_folds(psi_rad(pb), pb->eccentricity, ratio_of(pb), sp0, sp1, f, 16,
                                &nf)) != WHIRL_OK) {
     return st;
   }

@@ -69,10 +69,11 @@ const char *whirl_params_check_slenderness(double l_over_a, char *why)
   return NULL;
 }
 
-const char *whirl_params_check_deforms(double psi_deg, double ecc, char *why)
+const char *whirl_params_check_deforms(double psi_deg, double ecc, int twist, char *why)
 {
-  if (psi_deg == 0 && ecc == 0) {
-    snprintf(why, WHIRL_PARAMS_WHY, "psi = 0 and E = 0: the filament does not deform; give one");
+  if (!twist && psi_deg == 0 && ecc == 0) {
+    snprintf(why, WHIRL_PARAMS_WHY, "psi = 0 and E = 0 without twist: the filament does not move; "
+                                    "give one, or keep the twist (the twirling state)");
     return why;
   }
   return NULL;
