@@ -31,26 +31,6 @@ typedef struct {
   double fraction, t, eta; /* that report */
 } progress_state;
 
-/* SIGINT / SIGTERM: the run stops at its next frame and keeps its file. */
-static volatile sig_atomic_t caught = 0;
-
-static void on_signal(int sig) { caught = sig; }
-
-/* A signal ignored when the program started (nohup, a shell's background
- * job) stays ignored. */
-static void catch_signals(void)
-{
-  const int sigs[2] = {SIGINT, SIGTERM};
-  for (int i = 0; i < 2; i++) {
-    struct sigaction sa, old;
-    memset(&sa, 0, sizeof sa);
-    sa.sa_handler = on_signal;
-    sigemptyset(&sa.sa_mask);
-    if (sigaction(sigs[i], NULL, &old) == 0 && old.sa_handler != SIG_IGN) {
-      sigaction(sigs[i], &sa, NULL);
-    }
-  }
-}
 
 #define LIMIT_MEMORY WHIRL_CLI_LIMIT_MEMORY
 #define LIMIT_DISK WHIRL_CLI_LIMIT_DISK
@@ -133,7 +113,7 @@ static progress_state progress_start(const whirl_scene *sc, int warn)
 static int progress(void *ctx, double fraction, double t, double eta)
 {
   progress_state *ps = ctx;
-  if (caught) {
+  if (cli_signal_caught()) {
     return 1;
   }
   const double now = wall_now();
@@ -153,7 +133,7 @@ static int progress(void *ctx, double fraction, double t, double eta)
 static int run_failed(int st)
 {
   fprintf(stderr, "whirl run: %s\n", whirl_error_message());
-  return st == WHIRL_EINTR ? (caught == SIGTERM ? 143 : 130) : whirl_status_exit_code(st);
+  return st == WHIRL_EINTR ? cli_signal_exit_code() : whirl_status_exit_code(st);
 }
 
 /* After the run: the last frame's report if it was not printed, and the
@@ -188,7 +168,7 @@ static int do_resume(const cli_spec *spec, const char *h5, const cli_list *sets,
     fprintf(stderr, "whirl run: %s\n", whirl_error_message());
     return whirl_status_exit_code(st);
   }
-  catch_signals();
+  cli_catch_signals();
   fprintf(stderr, "resume=%s\nscene=%s\n", h5, sc.source);
   whirl_run_result res;
   progress_state ps = progress_start(&sc, 0);
@@ -358,7 +338,7 @@ int whirl_cmd_run(int argc, char **argv)
     fprintf(stderr, "whirl run: %s\n", whirl_error_message());
     return whirl_status_exit_code(st);
   }
-  catch_signals();
+  cli_catch_signals();
   fprintf(stderr, "scene=%s\nmodel=%s\n", sc.source,
           sc.model == WHIRL_MODEL_ROD ? "rod" : "linear");
   if (sc.drive == WHIRL_DRIVE_AXIAL_TORQUE) {

@@ -31,23 +31,6 @@
 #include "whirl/sweep.h"
 #include "whirl/tsv.h"
 
-static volatile sig_atomic_t caught = 0;
-
-static void on_signal(int sig) { caught = sig; }
-
-static void catch_signals(void)
-{
-  const int sigs[2] = {SIGINT, SIGTERM};
-  for (int i = 0; i < 2; i++) {
-    struct sigaction sa, old;
-    memset(&sa, 0, sizeof sa);
-    sa.sa_handler = on_signal;
-    sigemptyset(&sa.sa_mask);
-    if (sigaction(sigs[i], NULL, &old) == 0 && old.sa_handler != SIG_IGN) {
-      sigaction(sigs[i], &sa, NULL);
-    }
-  }
-}
 
 /* A run stops at its next frame once a signal came. */
 static int progress(void *ctx, double fraction, double t, double eta)
@@ -56,7 +39,7 @@ static int progress(void *ctx, double fraction, double t, double eta)
   (void)fraction;
   (void)t;
   (void)eta;
-  return caught != 0;
+  return cli_signal_caught() != 0;
 }
 
 typedef struct result {
@@ -88,7 +71,7 @@ static void *worker(void *arg)
     while (p->next == p->ntodo && !p->closed) {
       pthread_cond_wait(&p->work, &p->mu);
     }
-    if (p->next == p->ntodo || caught) {
+    if (p->next == p->ntodo || cli_signal_caught()) {
       pthread_mutex_unlock(&p->mu);
       break;
     }
@@ -143,7 +126,7 @@ static long take(pool *p)
 {
   long i = -1;
   pthread_mutex_lock(&p->mu);
-  if (p->next < p->ntodo && !caught) {
+  if (p->next < p->ntodo && !cli_signal_caught()) {
     i = p->todo[p->next++];
   }
   pthread_mutex_unlock(&p->mu);
@@ -332,7 +315,7 @@ static void lead(pool *p, whirl_sweep_file *f, long ntodo, int nranks, tally *t)
           ts.tv_nsec -= 1000000000L;
         }
         pthread_cond_timedwait(&p->done, &p->mu, &ts);
-      } else if (p->busy > 0 || (p->next < p->ntodo && !caught)) {
+      } else if (p->busy > 0 || (p->next < p->ntodo && !cli_signal_caught())) {
         pthread_cond_wait(&p->done, &p->mu);
       } else {
         /* the workers are gone (a signal): what was not computed is not done */
@@ -347,7 +330,7 @@ static void lead(pool *p, whirl_sweep_file *f, long ntodo, int nranks, tally *t)
       free(r);
       accounted++;
     }
-    if (caught && nranks == 1) {
+    if (cli_signal_caught() && nranks == 1) {
       pthread_mutex_lock(&p->mu);
       const int idle = p->busy == 0 && p->head == NULL;
       pthread_mutex_unlock(&p->mu);
@@ -455,7 +438,7 @@ int whirl_cmd_sweep(int argc, char **argv)
     free(done);
     return FINISH(already ? 0 : go);
   }
-  catch_signals();
+  cli_catch_signals();
   pool p = {0};
   p.sw = sw;
   p.out = out;
@@ -515,7 +498,7 @@ int whirl_cmd_sweep(int argc, char **argv)
     /* the points whole (done before, or now) */
     long ok = 0, failed_all = 0;
     (void)failed_all;
-    const int complete = t.io_status == WHIRL_OK && t.interrupted == 0 && !caught;
+    const int complete = t.io_status == WHIRL_OK && t.interrupted == 0 && !cli_signal_caught();
     if ((st = whirl_sweep_file_close(f, complete)) != WHIRL_OK) {
       fprintf(stderr, "whirl sweep: %s\n", whirl_error_message());
       t.io_status = st;
@@ -524,10 +507,10 @@ int whirl_cmd_sweep(int argc, char **argv)
     ok = t.written - t.failed;
     if (t.io_status != WHIRL_OK) {
       rc = 1;
-    } else if (caught || t.interrupted) {
+    } else if (cli_signal_caught() || t.interrupted) {
       fprintf(stderr, "whirl sweep: stopped by a signal: %ld points left; --resume continues\n",
               ntodo - t.written);
-      rc = caught == SIGTERM ? 143 : 130;
+      rc = cli_signal_exit_code();
     } else {
       whirl_tsv_header(stdout, "points\tcomputed\tok\tfailed");
       printf("%ld\t%ld\t%ld\t%ld\n", sw->npoints, t.written, ok,

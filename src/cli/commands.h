@@ -17,4 +17,11 @@ int whirl_cmd_sweep(int argc, char **argv);
 /* The command line, shell-quoted (whirl_tsv_command), for the output files. */
 const char *whirl_cli_command_line(void);
 
+/* SIGINT and SIGTERM (signals.c): cli_catch_signals installs a handler that
+ * only records the signal; cli_signal_caught gives it (0: none), and
+ * cli_signal_exit_code the exit status it asks for (130 or 143). */
+void cli_catch_signals(void);
+int cli_signal_caught(void);
+int cli_signal_exit_code(void);
+
 #endif
