@@ -13,8 +13,9 @@ typedef struct {
   double residual;     /* final max-norm of F */
   double omega;        /* max_i |F_i| / (eps sum_j |J_ij| |y_j|) at the last Jacobian:
                           F in units of its rounding floor (0: no Jacobian taken) */
-  double rcond;        /* reciprocal condition (1-norm, dgbcon) of the last Jacobian
-                          as factored (equilibrated, whirl/band.h); 0: none */
+  /* (the condition number is not computed here: dgbcon at every iteration
+   * doubled the cost of a steady sweep; whirl_band_rcond gives it on the
+   * factored Jacobian when wanted, as tests/test_newton.c does) */
 } whirl_newton_stats;
 
 typedef struct whirl_newton whirl_newton;

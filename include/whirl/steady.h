@@ -39,7 +39,7 @@ int whirl_steady_pinned(whirl_steady *st, double sp, const double m[3]);
 /* Observables of the current state. */
 void whirl_steady_observables(whirl_steady *st, whirl_observables *obs);
 
-/* Accumulated Newton statistics (omega and rcond: of the last solve). */
+/* Accumulated Newton statistics (omega: of the last solve). */
 whirl_newton_stats whirl_steady_stats(const whirl_steady *st);
 
 /* The statistics of the last Newton solve alone. */

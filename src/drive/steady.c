@@ -117,7 +117,6 @@ static int solve_at(whirl_steady *st, double sp, int pred)
   st->total.jacobian_evals += s.jacobian_evals;
   st->total.residual = s.residual;
   st->total.omega = s.omega;
-  st->total.rcond = s.rcond;
   st->last = s;
   if (rc == WHIRL_OK) {
     memcpy(st->y, st->trial, (size_t)st->n * sizeof *st->y);

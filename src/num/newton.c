@@ -161,7 +161,6 @@ int whirl_newton_solve(whirl_newton *nw, whirl_resfn f, whirl_jacfn jacobian, vo
     if ((st = whirl_band_factor(nw->jac)) != WHIRL_OK) { /* factored either way: */
       return st;                                         /* whirl_newton_jacobian */
     }
-    s.rcond = whirl_band_rcond(nw->jac);
     if (s.omega <= CONVERGED_OMEGA) {
       break; /* F is at its rounding floor: no step can lower it */
     }
