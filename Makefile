@@ -79,7 +79,8 @@ $(BUILD)/tests/%: tests/%.c $(wildcard tests/*.h) $(LIB)
 test: all $(TEST_BIN)
 	@BUILD=$(BUILD) BIN=$(BIN) sh tests/run.sh
 
-bench: all $(BENCH_BIN)
+# the MPI overhead row needs bin/whirl-mpi: built for the benchmark when mpicc is there
+bench: all $(BENCH_BIN) $(if $(shell command -v mpicc 2>/dev/null),$(MPI_BIN))
 	@for b in $(BENCH_BIN); do $$b || exit 1; done; BIN=$(BIN) MPIBIN=$(MPI_BIN) sh tests/bench_sweep.sh
 
 # The main job: the default scene (the seed's experiment as the rod, from rest

@@ -135,6 +135,29 @@ EOF
 cp "$SCENE" "$TMPD/"
 expect "run sweep with a failed point: exit 1" 1 $BIN sweep "$TMPD/r.ini" -o "$TMPD/r1.h5" -j 1
 grep_err "failed points named" "4 of 8 points failed"
+# the costliest run first: the cost follows the turns of the clamp (a run
+# takes ~21 steps per turn), not the frames, which are the same for all three
+# points here; the steps each point took (/table) are the independent measure
+cat >"$TMPD/o.ini" <<EOF
+[sweep]
+scene = rod-sp10.ini
+kind = run
+[vary]
+drive.sp = 10, 1000, 100
+rod.segments = 10
+numerics.t_end = 400
+output.interval = 100
+numerics.steady_tol = 0
+EOF
+expect "run sweep, three rates" 0 $BIN sweep "$TMPD/o.ini" -o "$TMPD/o.h5" -j 1
+order=$(sed -n 's/^point=\([0-9]*\) .*/\1/p' "$ERR" | tr '\n' ' ')
+[ "$order" = "1 2 0 " ] && ok "runs: the most turns first" || bad "runs: the most turns first" "order $order"
+if $PY - "$TMPD/o.h5" >"$TMPD/cmp" 2>&1 <<'EOF'
+import sys, h5py
+s = h5py.File(sys.argv[1], 'r')['table/steps'][:]
+assert s[1] > s[2] > s[0], s
+EOF
+then ok "runs: that order is the order of their steps"; else bad "runs: order of steps" "$(tail -c 300 "$TMPD/cmp")"; fi
 expect "run sweep -j 2" 1 $BIN sweep "$TMPD/r.ini" -o "$TMPD/r2.h5" -j 2
 # the same computation in each thread: the same result to the integrator's
 # tolerance (rtol 1e-6 of the scene)

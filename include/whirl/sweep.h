@@ -60,9 +60,9 @@ void whirl_sweep_free(whirl_sweep *sw);
 /* Value index of axis k at point i (first axis slowest). */
 int whirl_sweep_index(const whirl_sweep *sw, long i, int k);
 
-/* An estimate of the cost of point i (segments x frames for a run,
- * segments x (1 + |ln Sp|) for steady states), for scheduling: the
- * largest first. */
+/* An estimate of the cost of point i (segments x (steps + frames) for a
+ * run, the steps from the turns of the clamp; segments x (1 + |ln Sp|) for
+ * steady states), for scheduling: the largest first. */
 double whirl_sweep_cost(const whirl_sweep *sw, long i);
 
 /* Compute point i into row.  kind = run: the run's file is written to

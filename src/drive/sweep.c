@@ -409,6 +409,69 @@ static int point_scene(const whirl_sweep *sw, long i, whirl_scene *sc)
   return whirl_scene_finish(sc);
 }
 
+/* The scene's schedule factor at t (piecewise linear, held past its ends). */
+static double sched_at(const whirl_scene *sc, double t)
+{
+  const int n = sc->nsched;
+  if (t <= sc->sched_t[0]) {
+    return sc->sched_f[0];
+  }
+  for (int k = 1; k < n; k++) {
+    if (t <= sc->sched_t[k]) {
+      const double w = (t - sc->sched_t[k - 1]) / (sc->sched_t[k] - sc->sched_t[k - 1]);
+      return sc->sched_f[k - 1] + w * (sc->sched_f[k] - sc->sched_f[k - 1]);
+    }
+  }
+  return sc->sched_f[n - 1];
+}
+
+/* The angle the clamp turns through in [0, t] [rad]: the schedule's
+ * trapezoids (exact for a piecewise-linear rate), a constant rate without one. */
+static double scene_angle(const whirl_scene *sc, double omega, double t)
+{
+  const int n = sc->nsched;
+  if (n == 0) {
+    return omega * t;
+  }
+  double a = fmin(t, sc->sched_t[0]);
+  double phi = sc->sched_f[0] * a;
+  for (int k = 1; k < n && a < t; k++) {
+    const double b = fmin(t, sc->sched_t[k]);
+    phi += 0.5 * (sched_at(sc, a) + sched_at(sc, b)) * (b - a);
+    a = b;
+  }
+  if (a < t) {
+    phi += sc->sched_f[n - 1] * (t - a);
+  }
+  return omega * phi;
+}
+
+/* A run's cost ~ N x (IDA steps + frames).  The steps: a floor for the
+ * relaxation plus ~21 per turn of the clamp, since in the turning frame every
+ * transient oscillates at the rotation rate (measured on scenes/rod-sp10.ini,
+ * N = 100, rtol 1e-6, t_end 2000 s: 164, 888, 2798, 8934, 25641 steps at
+ * Sp = 1, 100, 300, 1000, 3000).  A torque drive's rate is not known before
+ * the run: the rigid rod's Tz = Sp sin^2(psi)/3 gives a guess.  A run that
+ * may stop at steady is costed to ~3 tau (the seed's experiment is steady at
+ * 1.24 tau).  Only the order of the points matters. */
+static double run_cost(const whirl_scene *sc)
+{
+  const whirl_params *p = &sc->phys;
+  double t_end = sc->t_end > 0 ? sc->t_end : 3 * p->tau;
+  if (sc->steady_tol > 0 && p->tau > 0) {
+    t_end = fmin(t_end, 3 * p->tau);
+  }
+  const double iv = sc->interval > 0 ? sc->interval : t_end / 100;
+  double omega = p->omega;
+  if (sc->drive == WHIRL_DRIVE_AXIAL_TORQUE && sc->tz > 0 && p->tau > 0) {
+    const double s = sin(p->psi);
+    omega = 3 * sc->tz / fmax(s * s, 1e-2) / p->tau;
+  }
+  const double turns = fabs(scene_angle(sc, omega, t_end)) / (2 * M_PI);
+  const double steps = 150 + 21 * turns;
+  return sc->segments * (sc->twist ? 1.5 : 1) * (steps + 1 + t_end / iv);
+}
+
 double whirl_sweep_cost(const whirl_sweep *sw, long i)
 {
   whirl_scene *sc = malloc(sizeof *sc);
@@ -418,9 +481,7 @@ double whirl_sweep_cost(const whirl_sweep *sw, long i)
   double c = 0;
   if (point_scene(sw, i, sc) == WHIRL_OK) {
     if (sw->kind == WHIRL_SWEEP_RUN) {
-      const double t_end = sc->t_end > 0 ? sc->t_end : 3 * sc->phys.tau;
-      const double iv = sc->interval > 0 ? sc->interval : t_end / 100;
-      c = sc->segments * (1 + t_end / iv);
+      c = run_cost(sc);
     } else {
       c = sc->segments * (1 + fabs(log(sc->phys.sp)));
     }
