@@ -120,8 +120,19 @@ void whirl_rod_set_azimuth(whirl_rod *rod, double a);
 /* Actuation A: the base becomes a pin at the anchor (the tangent free, no
  * ghost edge) on which the couple m (over kappa/L, in the clamp's frame,
  * i.e. turning with the torques) acts, as the force pair +-(m x e_0)/|e_0|^2
- * on the first segment.  No twist. */
+ * on the first segment (its part normal to the segment).  With twist the pin
+ * does not hold the material frame: no twist at vertex 0, so a uniform turn
+ * of all the material angles changes nothing (a gauge; the steady state is a
+ * relative equilibrium, the angles growing at a uniform rate,
+ * whirl_steady_pinned_spin). */
 void whirl_rod_set_pin(whirl_rod *rod, const double m[3]);
+
+/* With twist and a pin: where the couple's axial part m.t_0 goes.  on = 1
+ * (the default of whirl steady, a ball joint): it acts on edge 0's material
+ * frame, and the pin transmits no moment at all; on = 0 (a swivel): the pin
+ * takes it, as without twist, and leaves the rod free to spin. Default 0. */
+void whirl_rod_set_pin_axial(whirl_rod *rod, int on);
+int whirl_rod_pin_axial(const whirl_rod *rod);
 
 /* The tilt from z of the tangent at the anchor [rad], extrapolated to second
  * order from the first two segments (the tilt actuation A makes). */

@@ -36,6 +36,16 @@ int whirl_steady_goto(whirl_steady *st, double sp);
  * reached. */
 int whirl_steady_pinned(whirl_steady *st, double sp, const double m[3]);
 
+/* Actuation A with twist: the steady relative equilibrium of the pinned rod
+ * (whirl_rod_set_pin, whirl_rod_set_pin_axial) at Sp under the couple m: the
+ * shape still in the turning frame, the material angles all turning at the
+ * rate *spin = Omega_s (over 1/tau, i.e. normalised like Sp), theta_0 = 0 (the
+ * gauge).  Newton's method with Omega_s a bordered unknown, the couple raised
+ * from 0 as in whirl_steady_pinned.  The current state becomes y and its
+ * rates ydot (thetadot = Omega_s), which whirl_steady_observables uses.
+ * docs/model.md section 2, "Twist with the pin". */
+int whirl_steady_pinned_spin(whirl_steady *st, double sp, const double m[3], double *spin);
+
 /* Observables of the current state. */
 void whirl_steady_observables(whirl_steady *st, whirl_observables *obs);
 

@@ -98,6 +98,10 @@ void whirl_rod_set_pin(whirl_rod *rod, const double m[3])
   memcpy(rod->m, m, sizeof rod->m);
 }
 
+void whirl_rod_set_pin_axial(whirl_rod *rod, int on) { rod->pin_axial = on != 0; }
+
+int whirl_rod_pin_axial(const whirl_rod *rod) { return rod->pin_axial; }
+
 /* The tangent at the anchor extrapolated from the first two segments'
  * (3 t_0 - t_1)/2: second order, where t_0 alone is first order. */
 double whirl_rod_base_tilt(const whirl_rod *rod, const double *y)

@@ -463,6 +463,37 @@ static void jac_spin(whirl_rod *rod, int j, double omega, double cj, whirl_band 
   scatter(jac, idx, 7, idx, 7, m, zeta);
 }
 
+/* The ball-joint pin's axial couple (rod_residual.c): rows theta_0: -M_a,
+ * node 1: -M_a dw, with M_a = m.e_0/|e_0| and dw = -(p x e_0)/B, B = |e_0|^2 +
+ * |e_0| p.e_0; all through e_0 = x_1 - x_0 (x_0 fixed), no rates. */
+static void jac_pin_axial(whirl_rod *rod, whirl_band *jac)
+{
+  const double *e = E(rod, 0), *p = rod->pole, len = sqrt(dot3(e, e));
+  double gm[3], pxe[3], dw[3], gb[3], px[9], m[16] = {0};
+  through_unit(e, rod->m, gm); /* dM_a/de */
+  cross3(p, e, pxe);
+  const double ma = dot3(rod->m, e) / len, pe = dot3(p, e), B = len * len + len * pe;
+  set_cross(p, (double(*)[3])px);
+  for (int d = 0; d < 3; d++) {
+    gb[d] = 2 * e[d] + pe * e[d] / len + len * p[d];
+    dw[d] = -pxe[d] / B;
+  }
+  /* local rows and columns: x_1 (3), theta_0 */
+  int idx[4];
+  for (int d = 0; d < 3; d++) {
+    idx[d] = col_x(rod, 1, d);
+  }
+  idx[3] = col_th(rod, 0);
+  for (int r = 0; r < 3; r++) {
+    for (int c = 0; c < 3; c++) {
+      const double ddw = -px[3 * r + c] / B + pxe[r] * gb[c] / (B * B);
+      m[4 * r + c] = -(dw[r] * gm[c] + ma * ddw);
+    }
+    m[4 * 3 + r] = -gm[r];
+  }
+  scatter(jac, idx, 4, idx, 4, m, 1 / rod->ds);
+}
+
 int whirl_rod_jacobian(whirl_rod *rod, double omega, double cj, const double *y,
                        const double *yp, whirl_band *jac)
 {
@@ -470,11 +501,14 @@ int whirl_rod_jacobian(whirl_rod *rod, double omega, double cj, const double *y,
   whirl_rod_unpack(rod, y);
   whirl_rod_velocities(rod, omega, yp);
   if (rod->nb == 5) {
-    for (int i = 0; i < rod->n; i++) {
+    for (int i = rod->pin; i < rod->n; i++) { /* a pin does not hold the frame */
       jac_twist_vertex(rod, i, jac);
     }
     for (int j = 0; j < rod->n; j++) {
       jac_spin(rod, j, omega, cj, jac);
+    }
+    if (rod->pin && rod->pin_axial) {
+      jac_pin_axial(rod, jac);
     }
   }
   for (int j = 0; j < rod->n; j++) {

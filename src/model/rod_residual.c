@@ -116,6 +116,24 @@ static void twist_drag(whirl_rod *rod, double omega)
   }
 }
 
+/* The ball-joint pin (actuation A with twist, pin_axial): the couple's axial
+ * part M_a = m.t_0 about the first edge acts on its material frame.  Its
+ * power M_a omega_3(edge 0) gives the generalised forces: M_a on theta_0 and,
+ * through the reference frame's spin in omega_3, M_a dw on node 1 (the
+ * residual has minus the forces on the rod, as for the spin drag). */
+static void pin_axial_couple(whirl_rod *rod)
+{
+  double dw[3];
+  const double *e0 = E(rod, 0), l0 = sqrt(dot3(e0, e0));
+  const double ma = dot3(rod->m, e0) / l0;
+  (void)whirl_rod_spin(rod, 0, 0, dw);
+  rod->fth[0] -= ma;
+  for (int d = 0; d < 3; d++) {
+    F(rod, 1)[d] -= ma * dw[d];
+    F(rod, 0)[d] += ma * dw[d];
+  }
+}
+
 /* Node forces (drag + dE/dx - G^T lambda - load), all nodes, into rod->f. */
 void whirl_rod_node_forces(whirl_rod *rod, double omega)
 {
@@ -123,10 +141,13 @@ void whirl_rod_node_forces(whirl_rod *rod, double omega)
   memset(rod->f, 0, 3 * (size_t)(n + 2) * sizeof *rod->f);
   if (rod->nb == 5) {
     memset(rod->fth, 0, (size_t)n * sizeof *rod->fth);
-    for (int i = 0; i < n; i++) {
+    for (int i = rod->pin; i < n; i++) { /* a pin does not hold the material frame */
       twist_vertex(rod, i);
     }
     twist_drag(rod, omega);
+    if (rod->pin && rod->pin_axial) {
+      pin_axial_couple(rod);
+    }
   }
   for (int j = 0; j < n; j++) {
     double fj[3];
