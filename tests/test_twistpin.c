@@ -52,28 +52,223 @@ TEST(pinned_twist_jacobian)
   }
 }
 
-TEST(explore)
+/* The gauge: with the pin a uniform turn of all the material angles changes
+ * no residual (rates kept); with the clamp (which holds the frame) it does. */
+TEST(pin_angles_have_a_gauge)
 {
-  whirl_rod_params p = {50, 1, 0.5, 0, 0, 2.0 / 3, 3.97e-4};
-  for (int ax = 0; ax <= 1; ax++) {
-    whirl_steady *st = whirl_steady_alloc(&p);
-    whirl_rod *rod = whirl_steady_rod(st);
-    whirl_rod_set_pin_axial(rod, ax);
-    const double m[3] = {0.65, 0, 0};
-    double spin = 0;
-    int rc = whirl_steady_pinned_spin(st, 10, m, &spin);
-    whirl_observables o;
-    whirl_steady_observables(st, &o);
-    whirl_newton_stats s = whirl_steady_stats(st);
-    printf("ax %d rc %d %s spin %.10g tilt %g Fz %g Tz %g it %d\n", ax, rc, rc ? whirl_error_message() : "", spin,
-           whirl_rod_base_tilt(rod, whirl_steady_state(st)) * 180 / M_PI, o.fz, o.tz, s.iterations);
-    whirl_steady_free(st);
+  for (int pin = 0; pin <= 1; pin++) {
+    whirl_rod_params p = {9, 1, 0.6, pin ? 0 : 0.2, 0, 0.71, 0.37};
+    whirl_rod *rod = whirl_rod_alloc(&p);
+    const double m[3] = {0.8, -0.3, 0.2};
+    if (pin) {
+      whirl_rod_set_pin(rod, m);
+      whirl_rod_set_pin_axial(rod, 1);
+    }
+    const int n = whirl_rod_size(rod);
+    double *y = vec(n), *yp = vec(n), *r0 = vec(n), *r1 = vec(n);
+    whirl_rod_straight(rod, y);
+    for (int i = 0; i < n; i++) {
+      y[i] = i % 5 == 3 ? 0.4 * cos(i) : i % 5 == 4 ? 0.2 * sin(1.3 * i) : y[i] + 0.03 * sin(1.7 * i + 0.3);
+      yp[i] = 0.3 * cos(0.9 * i);
+    }
+    whirl_rod_residual(rod, 1.3, y, yp, r0);
+    for (int b = 0; b < n / 5; b++) {
+      y[5 * b + 4] += 0.77;
+    }
+    whirl_rod_residual(rod, 1.3, y, yp, r1);
+    double worst = 0, big = 0;
+    for (int i = 0; i < n; i++) {
+      worst = fmax(worst, fabs(r1[i] - r0[i]));
+      big = fmax(big, fabs(r0[i]));
+    }
+    if (pin) { /* rounding of residuals of size big: 1e-13 relative */
+      CHECK(worst < 1e-13 * big, "pin: a uniform turn changes the residual by %g (of %g)", worst, big);
+    } else {
+      CHECK(worst > 1e-3 * big, "clamp: a uniform turn must change the residual (%g of %g)", worst,
+            big);
+    }
+    whirl_rod_free(rod);
+    free(y);
+    free(yp);
+    free(r0);
+    free(r1);
   }
+}
+
+/* The relative equilibrium at (sp, couple T e_x) for the pin's axial mode ax;
+ * spin, the observables, the state's tilt; 0 on success. */
+typedef struct {
+  double spin, tilt, tz_axial, ma, ztip;
+  whirl_observables o;
+  double *tw; /* twist density at the vertices, n */
+  double res;  /* max |R(y, ydot)| of the state as returned */
+} rel_eq;
+
+static int solve_rel(int n, int twist, double zeta, int ax, double sp, double txy, rel_eq *q)
+{
+  whirl_rod_params p = {n, twist, 0.5, 0, 0, 2.0 / 3, zeta};
+  whirl_steady *st = whirl_steady_alloc(&p);
+  whirl_rod *rod = whirl_steady_rod(st);
+  const double m[3] = {txy, 0, 0};
+  int rc;
+  q->spin = 0;
+  if (twist) {
+    whirl_rod_set_pin_axial(rod, ax);
+    rc = whirl_steady_pinned_spin(st, sp, m, &q->spin);
+  } else {
+    rc = whirl_steady_pinned(st, sp, m);
+  }
+  if (rc != WHIRL_OK) {
+    printf("  solve failed: %s\n", whirl_error_message());
+    whirl_steady_free(st);
+    return rc;
+  }
+  const double *y = whirl_steady_state(st);
+  const int nb = whirl_rod_block(rod), nu = whirl_rod_size(rod);
+  whirl_steady_observables(st, &q->o);
+  q->tilt = whirl_rod_base_tilt(rod, y);
+  q->ztip = y[nb * (n - 1) + 2];
+  double e0[3] = {y[0], y[1], y[2]}; /* the anchor is at the origin */
+  q->ma = txy * e0[0] / sqrt(e0[0] * e0[0] + e0[1] * e0[1] + e0[2] * e0[2]);
+  q->tw = vec(n);
+  whirl_rod_twist(rod, (double *)y, q->tw);
+  /* the residual of the DAE itself at (y, ydot = the rates of the state) */
+  double *r = vec(nu), *yp = vec(nu);
+  if (twist) {
+    for (int b = 0; b < n; b++) {
+      yp[5 * b + 4] = q->spin;
+    }
+  }
+  whirl_rod_residual(rod, sp, y, yp, r);
+  q->res = 0;
+  for (int i = 0; i < nu; i++) {
+    q->res = fmax(q->res, fabs(r[i]));
+  }
+  free(r);
+  free(yp);
+  whirl_steady_free(st);
+  return 0;
+}
+
+/* The sums of the angle rows (twist moments telescope: nothing but the pin's
+ * axial couple and the spin drag): swivel 0 = sum zeta ds omega_3, with
+ * omega_3 = Sp t_z + Omega_s in a steady state, so Omega_s = -Sp (z_N - z_0)
+ * whatever the shape; ball joint zeta (Omega_s + Sp z_N) = m.t_0.  And the
+ * moment about z of the ball-jointed rod: the couple T e_x has none and the
+ * pin force on the axis has none, so the drag's Tz (with spin couples) = 0. */
+TEST(relative_equilibrium_balances)
+{
+  const double zeta = 3.97e-4, sp = 10, txy = 0.65; /* the seed's L/a, actuation A at Sp 10 */
+  rel_eq sw, ball;
+  CHECK(solve_rel(50, 1, zeta, 0, sp, txy, &sw) == 0, "swivel solve");
+  CHECK(solve_rel(50, 1, zeta, 1, sp, txy, &ball) == 0, "ball solve");
+  printf("  swivel: spin %.10g, -Sp z_N %.10g, Tz %.6g, tilt %.4f deg, res %.2g\n", sw.spin,
+         -sp * sw.ztip, sw.o.tz, sw.tilt * 180 / M_PI, sw.res);
+  printf("  ball:   spin %.10g, m.t0/zeta - Sp z_N %.10g, Tz %.3g, tilt %.4f deg, res %.2g\n",
+         ball.spin, ball.ma / zeta - sp * ball.ztip, ball.o.tz, ball.tilt * 180 / M_PI, ball.res);
+  /* the angle rows are solved to 1e-10 (STEADY_FTOL, per ds), their sum to
+   * 1e-10, so Omega_s to 1e-10 / zeta = 2.5e-7 */
+  CHECK(fabs(sw.spin + sp * sw.ztip) < 1e-6, "swivel Omega_s %.12g vs %.12g", sw.spin, -sp * sw.ztip);
+  CHECK(fabs(ball.spin - (ball.ma / zeta - sp * ball.ztip)) < 1e-6, "ball Omega_s %.12g vs %.12g",
+        ball.spin, ball.ma / zeta - sp * ball.ztip);
+  /* Tz of O(0.1) balanced to the solver's tolerance */
+  CHECK(fabs(ball.o.tz) < 1e-9, "ball: Tz = %g, not 0", ball.o.tz);
+  /* the states solve the DAE's own residual with thetadot = Omega_s, to the
+   * rounding floor of the force rows, ~eps N^4 = 1.4e-9 at N = 50 */
+  CHECK(sw.res < 1e-8 && ball.res < 1e-8, "residuals %g %g", sw.res, ball.res);
+  free(sw.tw);
+  free(ball.tw);
+}
+
+/* Sp -> 0: the rigid straight rod pinned at its end, tilted by theta with
+ * tan(theta) = 3 T/Sp, turning at Sp: omega_3 = Sp cos(theta) + Omega_s along
+ * the whole rod.  Swivel: no axial moment anywhere, omega_3 = 0, Omega_s =
+ * -Sp cos(theta) (the material frame does not turn about the tangent in the
+ * lab), the twist 0, and Tz = Sp sin^2(theta)/3 as without twist.  Ball: the
+ * axial couple M_a = -T sin(theta) (the rod leans to -x under T e_x) turns
+ * the rod at omega_3 = M_a/zeta and the twist moment C tw(s) = -M_a (1 - s)
+ * carries it to the free end; Tz = 0. */
+
+
+/* segments: the rod's O(N^-2) discretisation error against the rigid rod is
+ * 1.4e-4, 3.6e-5, 9e-6 (tilt, Tz, Omega_s, relative) at N = 40, 80, 160 */
+#define NR 80
+TEST(rigid_limit)
+{
+  const double sp = 1e-3, zeta = 3.97e-4;
+  for (int k = 0; k < 2; k++) {
+    const double th = (k ? 50.0 : 20.0) * M_PI / 180, txy = sp * tan(th) / 3;
+    rel_eq sw, ball, bare;
+    CHECK(solve_rel(NR, 1, zeta, 0, sp, txy, &sw) == 0, "swivel");
+    CHECK(solve_rel(NR, 1, zeta, 1, sp, txy, &ball) == 0, "ball");
+    CHECK(solve_rel(NR, 0, zeta, 0, sp, txy, &bare) == 0, "no twist");
+    const double rig_spin = -sp * cos(th), ma = -txy * sin(th), rig_tz = sp * sin(th) * sin(th) / 3;
+    printf("  tilt %g: swivel spin %.9g (rigid %.9g), Tz %.9g (no twist %.9g, rigid %.9g), tilt "
+           "%.6f\n",
+           th * 180 / M_PI, sw.spin, rig_spin, sw.o.tz, bare.o.tz, rig_tz, sw.tilt * 180 / M_PI);
+    printf("      ball spin %.9g (rigid %.9g), Tz %.3g, tilt %.6f\n", ball.spin,
+           ma / zeta + rig_spin, ball.o.tz, ball.tilt * 180 / M_PI);
+    /* 1e-4: the discretisation error at N = 80 (3.6e-5, NR above); the rigid
+     * limit's own error, O(Sp) bending, is below it */
+    CHECK(fabs(sw.spin / rig_spin - 1) < 1e-4, "swivel spin %g vs rigid %g", sw.spin, rig_spin);
+    CHECK(fabs(sw.o.tz / rig_tz - 1) < 1e-4, "swivel Tz %g vs rigid %g", sw.o.tz, rig_tz);
+    /* the spin drag's share of Tz: zeta Sp (t_z - z_N) t_z, O(zeta Sp x bending) */
+    CHECK(fabs(sw.o.tz / bare.o.tz - 1) < 1e-6, "swivel Tz %.12g vs no twist %.12g", sw.o.tz,
+          bare.o.tz);
+    CHECK(fabs(sw.tilt / bare.tilt - 1) < 1e-6, "swivel tilt vs no twist");
+    CHECK(fabs(ball.spin / (ma / zeta + rig_spin) - 1) < 1e-4, "ball spin %g vs rigid %g",
+          ball.spin, ma / zeta + rig_spin);
+    CHECK(fabs(ball.tilt / th - 1) < 1e-4, "ball tilt %g vs rigid %g", ball.tilt, th);
+    CHECK(fabs(ball.ma / ma - 1) < 1e-4, "ball M_a %g vs rigid %g", ball.ma, ma);
+    /* the twist moment of the rod's own M_a: uniform spin along the straight
+     * rod, so linear in s; 1e-6: the spin's variation Sp (t_z - z_N) ~ Sp x
+     * bending over M_a/zeta */
+    double worst = 0;
+    for (int i = 1; i < NR; i++) {
+      worst = fmax(worst, fabs(2.0 / 3 * ball.tw[i] + ball.ma * (1 - (double)i / NR)));
+    }
+    CHECK(worst < 1e-6 * fabs(ball.ma), "ball twist moment off C tw = -M_a (1 - s) by %g (M_a %g)",
+          worst, ball.ma);
+    /* the swivel's twist: the spin drag's moment, O(zeta Sp x bending) */
+    double twmax = 0;
+    for (int i = 1; i < NR; i++) {
+      twmax = fmax(twmax, fabs(sw.tw[i]));
+    }
+    CHECK(twmax < 1e-9, "swivel twist %g: should vanish in the rigid limit", twmax);
+    free(sw.tw);
+    free(ball.tw);
+    free(bare.tw);
+  }
+}
+
+/* zeta -> 0 with the swivel: the rod without twist (the spin drag's moments
+ * vanish with zeta, and with them the twist), the difference first order. */
+TEST(small_spin_drag_is_the_rod_without_twist)
+{
+  const double sp = 30, txy = 1.0;
+  rel_eq bare, a, b;
+  CHECK(solve_rel(40, 0, 0, 0, sp, txy, &bare) == 0, "no twist");
+  CHECK(solve_rel(40, 1, 4e-3, 0, sp, txy, &a) == 0, "zeta 4e-3");
+  CHECK(solve_rel(40, 1, 2e-3, 0, sp, txy, &b) == 0, "zeta 2e-3");
+  const double da = a.o.fz - bare.o.fz, db = b.o.fz - bare.o.fz;
+  const double ta = a.tilt - bare.tilt, tb = b.tilt - bare.tilt;
+  printf("  Fz %.10g (no twist), %.10g, %.10g: ratio %.4f; tilt diffs %.3g %.3g ratio %.4f\n",
+         bare.o.fz, a.o.fz, b.o.fz, da / db, ta, tb, ta / tb);
+  /* first order in zeta: halving zeta halves the difference, up to O(zeta^2) */
+  CHECK(fabs(da / db - 2) < 0.05, "Fz difference ratio %g", da / db);
+  CHECK(fabs(ta / tb - 2) < 0.05, "tilt difference ratio %g", ta / tb);
+  CHECK(fabs(db) < 1e-2 * fabs(bare.o.fz), "Fz difference %g", db);
+  free(bare.tw);
+  free(a.tw);
+  free(b.tw);
 }
 
 int main(void)
 {
   RUN(pinned_twist_jacobian);
-  RUN(explore);
+  RUN(pin_angles_have_a_gauge);
+  RUN(relative_equilibrium_balances);
+  RUN(rigid_limit);
+  RUN(small_spin_drag_is_the_rod_without_twist);
   return CHECK_DONE();
 }
