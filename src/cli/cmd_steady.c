@@ -46,15 +46,27 @@ static const whirl_states_column a_cols[5] = {
     {"frequency", "1/tau", "its frequency"},
     {"stable", "1", "0 when the precession grows, 1 when it decays, 2 below the rounding level"}};
 
+/* With twist (whirl_steady_pinned_spin) the state is a relative
+ * equilibrium: the columns tilt, the couple and the material angles' rate;
+ * its stability is not computed (the eigenproblem of whirl_stability_rate is
+ * that of a fixed point). */
+static const whirl_states_column a_spin_cols[3] = {
+    {"tilt_deg", "deg", "tilt from z of the tangent at the pin"},
+    {"Txy_applied", "kappa/L", "the applied transverse couple's amplitude"},
+    {"spin", "1", "Omega_s eta_perp L^4/kappa: the material angles' rate (turning frame)"}};
+
 static int steady_a(const whirl_rod_params *rp, const cli_problem *pb, const cli_range *txy,
-                    whirl_states *sts)
+                    int ball, whirl_states *sts)
 {
   whirl_steady *sd = whirl_steady_alloc(rp);
   if (sd == NULL) {
     fprintf(stderr, "whirl steady: cannot allocate the rod (N = %d)\n", rp->segments);
     return 1;
   }
-  whirl_tsv_observables_header(stdout, "tilt_deg\tTxy_applied\tgrowth\tfrequency\tstable");
+  const int tw = rp->twist;
+  whirl_rod_set_pin_axial(whirl_steady_rod(sd), ball);
+  whirl_tsv_observables_header(stdout, tw ? "tilt_deg\tTxy_applied\tspin"
+                                          : "tilt_deg\tTxy_applied\tgrowth\tfrequency\tstable");
   const int count = txy ? txy->count : pb->sp.count;
   for (int i = 0; i < count; i++) {
     const double sp = txy ? pb->sp.min : cli_range_value(&pb->sp, i);
@@ -68,7 +80,9 @@ static int steady_a(const whirl_rod_params *rp, const cli_problem *pb, const cli
     }
     const double m[3] = {amp, 0, 0};
     whirl_rod *rod = whirl_steady_rod(sd);
-    if (whirl_steady_pinned(sd, sp, m) != WHIRL_OK) {
+    double spin = 0;
+    if ((tw ? whirl_steady_pinned_spin(sd, sp, m, &spin) : whirl_steady_pinned(sd, sp, m)) !=
+        WHIRL_OK) {
       fflush(stdout);
       fprintf(stderr, "whirl steady: %s\n", whirl_error_message());
       whirl_steady_free(sd);
@@ -76,8 +90,9 @@ static int steady_a(const whirl_rod_params *rp, const cli_problem *pb, const cli
     }
     whirl_observables o;
     whirl_steady_observables(sd, &o);
-    double extra[5] = {whirl_rod_base_tilt(rod, whirl_steady_state(sd)) * 180 / M_PI, amp, 0, 0, 0};
-    const int stable = whirl_stability_rate(rod, sp, whirl_steady_state(sd), &extra[2], &extra[3]);
+    double extra[5] = {whirl_rod_base_tilt(rod, whirl_steady_state(sd)) * 180 / M_PI, amp, spin, 0, 0};
+    const int stable =
+        tw ? 0 : whirl_stability_rate(rod, sp, whirl_steady_state(sd), &extra[2], &extra[3]);
     if (stable < 0) {
       fflush(stdout);
       fprintf(stderr, "whirl steady: the stability at Sp = %g could not be computed\n", sp);
@@ -85,7 +100,7 @@ static int steady_a(const whirl_rod_params *rp, const cli_problem *pb, const cli
       return 1;
     }
     extra[4] = stable;
-    whirl_tsv_observables_row(stdout, &o, extra, 5);
+    whirl_tsv_observables_row(stdout, &o, extra, tw ? 3 : 5);
     if (sts != NULL && whirl_states_add(sts, rod, whirl_steady_state(sd), &o, extra) != WHIRL_OK) {
       fflush(stdout);
       fprintf(stderr, "whirl steady: %s\n", whirl_error_message());
@@ -188,17 +203,19 @@ int whirl_cmd_steady(int argc, char **argv)
   cli_problem pb;
   int segments = 100, no_twist = 0;
   double accuracy = 0;
-  const char *actuation = "speed", *out = NULL;
+  const char *actuation = "speed", *out = NULL, *pin = "ball";
   cli_range txy = {0, 0, 0, 0};
-  cli_opt opts[CLI_PROBLEM_NOPTS + 6];
+  cli_opt opts[CLI_PROBLEM_NOPTS + 7];
   cli_problem_init(&pb, opts, "0.1:1e4:50");
   cli_problem_rod_opts(opts + CLI_PROBLEM_NOPTS, &segments, &no_twist);
   opts[CLI_PROBLEM_NOPTS + 2] =
       (cli_opt){"--actuation", "speed|A", "-", "speed",
                 "A: a pin driven by two transverse torques, of the amplitude Txy the linear model "
-                "needs for --psi (prints the resulting tilt, and the growth rate of the "
-                "precession the pin lets loose: stable = 0 when it grows, 1 when it decays, 2 "
-                "when |growth| is below the rounding level 20 eps N^4)",
+                "needs for --psi (prints the resulting tilt, and with --no-twist the growth rate "
+                "of the precession the pin lets loose: stable = 0 when it grows, 1 when it "
+                "decays, 2 when |growth| is below the rounding level 20 eps N^4; with twist the "
+                "rate spin = Omega_s eta_perp L^4/kappa at which the material frames turn, a "
+                "relative equilibrium, its stability not computed)",
                 OPT_STRING, &actuation, 0};
   opts[CLI_PROBLEM_NOPTS + 3] =
       (cli_opt){"--txy", "MIN:MAX:COUNT", "-", "",
@@ -218,11 +235,17 @@ int whirl_cmd_steady(int argc, char **argv)
                 "also write the states (shapes, tension, twist, the columns) to OUT.h5 and "
                 "OUT.xmf (docs/output.md, Steady states)",
                 OPT_STRING, &out, 0};
+  opts[CLI_PROBLEM_NOPTS + 6] =
+      (cli_opt){"--pin", "ball|swivel", "-", "ball",
+                "with --actuation A and twist, where the couple's axial part goes: ball (a ball "
+                "joint: it twists the rod, the pin transmits no moment) or swivel (the pin takes "
+                "it, as without twist, and lets the rod spin freely about its axis)",
+                OPT_STRING, &pin, 0};
   cli_spec spec = {"steady", "whirl steady [options]",
                    "Steady rotating states of the geometrically exact rod (Newton's method in the\n"
                    "frame turning with the clamp).  Prints Sp, Fz, Tz, Txy, delta, dtheta as TSV,\n"
                    "normalised as in docs/conventions.md, walking Sp upward.",
-                   opts, CLI_PROBLEM_NOPTS + 6, 0, 0, {0}};
+                   opts, CLI_PROBLEM_NOPTS + 7, 0, 0, {0}};
   int st = cli_problem_parse(&spec, &pb, argc, argv);
   if (st >= 0) {
     return st;
@@ -235,8 +258,12 @@ int whirl_cmd_steady(int argc, char **argv)
   if (!act_a && strcmp(actuation, "speed") != 0) {
     return cli_bad(&spec, "--actuation", "'%s': speed or A", actuation);
   }
-  if (act_a && !no_twist) {
-    return cli_bad(&spec, "--actuation", "A needs --no-twist (the pin has no twist yet)");
+  const int ball = strcmp(pin, "ball") == 0;
+  if (!ball && strcmp(pin, "swivel") != 0) {
+    return cli_bad(&spec, "--pin", "'%s': ball or swivel", pin);
+  }
+  if (cli_find(&spec, "--pin")->given && (!act_a || no_twist)) {
+    return cli_bad(&spec, "--pin", "needs --actuation A with twist");
   }
   if (txy.parts > 0 && !act_a) {
     return cli_bad(&spec, "--txy", "needs --actuation A");
@@ -264,13 +291,14 @@ int whirl_cmd_steady(int argc, char **argv)
   }
   whirl_states *sts = NULL;
   if (out != NULL && !acc &&
-      (sts = whirl_states_alloc(&rp, act_a ? a_cols : NULL, act_a ? 5 : 0)) == NULL) {
+      (sts = whirl_states_alloc(&rp, act_a ? (no_twist ? a_cols : a_spin_cols) : NULL,
+                                act_a ? (no_twist ? 5 : 3) : 0)) == NULL) {
     whirl_outpath_release(out);
     fprintf(stderr, "whirl steady: no memory for the states\n");
     return 1;
   }
   if (act_a) {
-    st = steady_a(&rp, &pb, txy.parts > 0 ? &txy : NULL, sts);
+    st = steady_a(&rp, &pb, txy.parts > 0 ? &txy : NULL, ball, sts);
   } else if (acc) {
     st = steady_accuracy(&rp, &pb, accuracy, out != NULL ? &sts : NULL);
   } else {

@@ -30,6 +30,8 @@ static const struct {
     {"Txy_applied", NULL, "T_xy / (kappa/L), the couple applied to the pin"},
     {"growth", NULL, "Re lambda tau, tau = eta_perp L^4 / kappa (the largest growth rate)"},
     {"frequency", NULL, "|Im lambda| tau (its angular frequency, turning frame)"},
+    {"spin", NULL,
+     "Omega_s eta_perp L^4 / kappa (the material angles' common rate, turning frame)"},
     {"stable", "growth",
      "1 stable, 0 unstable, 2 not resolved (|growth| below the rounding level 20 eps N^4)"},
     /* whirl continue */
