@@ -20,6 +20,7 @@
 
 #include "check.h"
 #include "rod_check.h"
+#include "whirl/dynamics.h"
 #include "whirl/error.h"
 #include "whirl/rod.h"
 #include "whirl/steady.h"
@@ -263,6 +264,87 @@ TEST(small_spin_drag_is_the_rod_without_twist)
   free(b.tw);
 }
 
+/* IDA against Newton, the DAE itself (whirl_dyn_run).  Swivel: from rest
+ * along z the run settles on the relative equilibrium (T_xy = 3 at Sp 10,
+ * stable without twist, test_actuation_a.c): the shape that of the Newton
+ * state, the material angles all turning at Omega_s, their differences
+ * (gauge-free) those of the Newton state.  Ball joint: that state (tilt 61
+ * deg) is unstable (measured outside the suite, N = 20: a turn of 1e-6 grows to
+ * a tilt change of 6e-3 deg in 20 tau, and from rest the rod tumbles), so the run
+ * starts on it: the initial rates, which IDA's start computes from the shape
+ * alone (the saddle-point solve), are xdot = 0 and thetadot = Omega_s, and
+ * it stays there for 2 tau. */
+typedef struct {
+  int m;
+  double *y, *yp;
+} last_frame;
+
+static int keep_last(void *ctx, const whirl_dyn_frame *f)
+{
+  last_frame *l = ctx;
+  memcpy(l->y, f->y, (size_t)l->m * sizeof *l->y);
+  if (f->yp != NULL) {
+    memcpy(l->yp, f->yp, (size_t)l->m * sizeof *l->yp);
+  }
+  return 0;
+}
+
+TEST(ida_settles_on_the_relative_equilibrium)
+{
+  const int n = 30;
+  const double sp = 10, txy = 3, zeta = 0.05;
+  for (int ax = 0; ax <= 1; ax++) {
+    whirl_rod_params p = {n, 1, 0.5, 0, 0, 2.0 / 3, zeta};
+    whirl_steady *st = whirl_steady_alloc(&p);
+    whirl_rod_set_pin_axial(whirl_steady_rod(st), ax);
+    const double m3[3] = {txy, 0, 0};
+    double spin = 0;
+    CHECK(whirl_steady_pinned_spin(st, sp, m3, &spin) == 0, "Newton: %s", whirl_error_message());
+    const double *ys = whirl_steady_state(st);
+    whirl_rod *rod = whirl_rod_alloc(&p);
+    whirl_rod_set_pin(rod, m3);
+    whirl_rod_set_pin_axial(rod, ax);
+    const int m = whirl_rod_size(rod);
+    double *y = vec(m);
+    last_frame lf = {m, vec(m), vec(m)};
+    whirl_rod_straight(rod, y);
+    if (ax) {
+      memcpy(y, ys, (size_t)m * sizeof *y);
+    }
+    whirl_dyn_config c = {0};
+    c.sp = sp;
+    c.pin = 1;
+    c.txy = txy;
+    c.t_end = ax ? 2 : 30; /* swivel: the no-twist state's lead is -1.77/tau, e^-53 */
+    c.interval = 1;
+    c.rtol = 1e-9;
+    c.atol = 1e-12;
+    whirl_dyn_stats s;
+    CHECK(whirl_dyn_run(rod, &c, y, keep_last, &lf, &s) == 0, "IDA: %s", whirl_error_message());
+    double ex = 0, eth = 0, erate = 0;
+    for (int b = 0; b < n; b++) {
+      for (int d = 0; d < 3; d++) {
+        ex = fmax(ex, fabs(lf.y[5 * b + d] - ys[5 * b + d]));
+      }
+      eth = fmax(eth, fabs((lf.y[5 * b + 4] - lf.y[4]) - ys[5 * b + 4]));
+      erate = fmax(erate, fabs(lf.yp[5 * b + 4] - spin));
+    }
+    printf("  %s: Omega_s %.10g (Newton), IDA's rates off by %.2g, positions by %.2g L, angle "
+           "differences by %.2g rad (angles ~ %.3g)\n",
+           ax ? "ball" : "swivel", spin, erate, ex, eth, fabs(lf.y[4]));
+    /* IDA at rtol 1e-9 on positions ~ 1 (1e-7 as for the rod without twist);
+     * the angles grow to |Omega_s| 30 tau, and their error is relative to that */
+    CHECK(ex < 1e-7, "positions %g from Newton", ex);
+    CHECK(eth < 1e-8 * fmax(1, fabs(lf.y[4])), "angle differences %g from Newton", eth);
+    CHECK(erate < 1e-6 * fmax(1, fabs(spin)), "rates %g from Omega_s %g", erate, spin);
+    free(y);
+    free(lf.y);
+    free(lf.yp);
+    whirl_rod_free(rod);
+    whirl_steady_free(st);
+  }
+}
+
 int main(void)
 {
   RUN(pinned_twist_jacobian);
@@ -270,5 +352,6 @@ int main(void)
   RUN(relative_equilibrium_balances);
   RUN(rigid_limit);
   RUN(small_spin_drag_is_the_rod_without_twist);
+  RUN(ida_settles_on_the_relative_equilibrium);
   return CHECK_DONE();
 }
