@@ -56,7 +56,7 @@ expect "--txy without A" 2 $BIN steady --no-twist --sp 10 --txy 0.1:1:3
 grep_err "names --txy" '^whirl steady: --txy: needs --actuation A'
 expect "--txy with an Sp range" 2 $BIN steady --actuation A --no-twist --sp 1:10:3 --txy 0.1:1:3
 grep_err "one Sp" '^whirl steady: --txy: needs one --sp value'
-expect "actuation A needs --no-twist" 2 $BIN steady --actuation A --sp 1:10:2
+expect "actuation A with twist (tests/cli_twistpin.sh)" 0 $BIN steady --actuation A --sp 1:10:2 --segments 30
 expect "unknown actuation" 2 $BIN steady --actuation B --no-twist --sp 1:10:2
 
 expect "rod run" 0 $BIN run scenes/rod-sp10.ini -o "$TMPD/rod.h5" --set output.interval=100

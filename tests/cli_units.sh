@@ -42,6 +42,8 @@ case_of steady
 expect "steady" 0 $BIN steady --sp 1:10:2 --segments 20; units "steady"
 expect "steady --actuation A" 0 $BIN steady --actuation A --no-twist --sp 1:10:2 --segments 20
 units "steady --actuation A"
+expect "steady --actuation A with twist" 0 $BIN steady --actuation A --sp 1:10:2 --segments 20
+units "steady --actuation A with twist"
 expect "steady --actuation A --txy" 0 $BIN steady --actuation A --no-twist --sp 10 --txy 0.1:1:2 --segments 20
 units "steady --actuation A --txy"
 # stable means the pinned rod's eigenvalue test here, the branch's under torque in continue
