@@ -159,8 +159,9 @@ raises("steady: psi 0 without twist", lambda: whirl.steady(psi=0, no_twist=True,
        "psi: " + str(why))
 why = cli_message(["steady", "--segments", 1, "--sp", 1], "whirl steady: --segments: ")
 raises("steady: segments = 1", lambda: whirl.steady(segments=1, sp=1), "segments: " + str(why))
-raises("steady: A needs no twist", lambda: whirl.steady(actuation="A", sp=1),
-       "actuation: A needs no twist (the pin has no twist yet)")
+raises("steady: A with twist not in the API", lambda: whirl.steady(actuation="A", sp=1),
+       "actuation: A with twist is not in the API yet (its rows have no spin column; whirl steady "
+       "--actuation A has it)")
 raises("steady: negative Sp in an array", lambda: whirl.steady(sp=[1, -2], segments=20),
        "sp: value 1 is -2: must be finite and > 0")
 raises("continuation: MIN < MAX", lambda: whirl.continuation(sp=(10, 1)),

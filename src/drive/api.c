@@ -250,7 +250,8 @@ int whirl_api_steady_pinned(const whirl_api_problem *pb, const double *sp, const
     return st;
   }
   if (pb->twist) {
-    WHIRL_FAIL(WHIRL_EINVAL, "actuation: A needs no twist (the pin has no twist yet)");
+    WHIRL_FAIL(WHIRL_EINVAL, "actuation: A with twist is not in the API yet (its rows have no spin "
+                              "column; whirl steady --actuation A has it)");
   }
   for (int i = 0; txy != NULL && i < n; i++) {
     if (!(txy[i] > 0 && isfinite(txy[i]))) {

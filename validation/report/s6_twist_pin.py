@@ -1,31 +1,35 @@
 """Section 6: twist with the pin (actuation A with twist)."""
 
-import math
-
 from .common import SLENDER, Section, g
 
 
 def run(w, figdir):
     sec = Section("6. Twist with the pin (actuation A)", figdir)
-    a = w.run(["steady", "--actuation", "A", "--psi", "15", "--slenderness", SLENDER, "--sp", "0.1:1e3:5"])
+    sp = ["--psi", "15", "--slenderness", SLENDER, "--sp", "0.1:1e3:5"]
+    a = w.run(["steady", "--actuation", "A"] + sp)
+    s = w.run(["steady", "--actuation", "A", "--pin", "swivel"] + sp)
+    n = w.run(["steady", "--actuation", "A", "--no-twist"] + sp)
     b = w.run(["run", "scenes/actA-sp10.ini", "--no-output", "--set", "rod.twist=true"])
-    sec.p("docs/model.md's argument: the pin leaves the first edge's material frame free, and the part of the "
-          "couple along the tilted first segment, T_xy sin(tilt), turns it; the rod then spins about its own axis "
-          "against the spin drag, so a steady state is a relative equilibrium (the material angles growing at an "
-          "unknown rate fixed by the axial moment balance), not a fixed point of the residual; and the tumbling "
-          "runs reach edges pointing down, where the reference frame is singular. whirl therefore refuses it:")
-    sec.table(["command", "exit", "message"], [["`%s`" % r.cmd, str(r.rc), r.message()[:200]] for r in (a, b)])
-    n = w.run(["steady", "--actuation", "A", "--no-twist", "--psi", "15", "--slenderness", SLENDER,
-               "--sp", "0.1:1e3:5"])
+    sec.p("The pin leaves the first edge's material frame free, so with twist a steady state is a relative "
+          "equilibrium: the shape still in the turning frame, every material angle turning at one rate Omega_s "
+          "(`spin`, normalised like Sp), an extra unknown fixed by the axial moment balance at the pin "
+          "(docs/model.md, \"Twist with the pin\"). Where the couple's axial part T_xy sin(tilt) goes: `--pin ball` "
+          "(the default: it twists the rod; the pin transmits no moment, so nothing supplies an axial torque and "
+          "Tz = 0, the rod spinning fast about its own axis against the spin drag) or `--pin swivel` (the pin takes "
+          "it, as without twist; the rod spins at -Sp (z_N - z_0), and the states are those without twist to "
+          "O(zeta_r)).")
     rows = []
-    if n.rc == 0:
-        d = n.tsv()
-        for i in range(len(d["Sp"])):
-            t = math.radians(d["tilt_deg"][i])
-            rows.append([g(d["Sp"][i], 3), g(d["Txy"][i], 4), g(d["tilt_deg"][i], 4),
-                         g(d["Txy"][i] * math.sin(t), 4), g(d["Tz"][i], 4)])
-    sec.p("The evidence for the size of the effect: without twist the axial part of the couple goes to the pin. "
-          "Along the no-twist steady states (`%s`) that part, T_xy sin(tilt), is comparable to the axial torque "
-          "Tz the drag balances, so it is not a small correction: a twisting rod would spin." % n.cmd)
-    sec.table(["Sp", "Txy", "tilt [deg]", "Txy sin(tilt)", "Tz"], rows)
+    if a.rc == 0 and s.rc == 0 and n.rc == 0:
+        da, ds, dn = a.tsv(), s.tsv(), n.tsv()
+        for i in range(len(da["Sp"])):
+            rows.append([g(da["Sp"][i], 3), g(da["tilt_deg"][i], 5), g(da["Fz"][i], 5), g(da["Tz"][i], 3),
+                         g(da["spin"][i], 5), g(ds["Fz"][i], 5), g(ds["Tz"][i], 4), g(ds["spin"][i], 5),
+                         g(dn["Fz"][i], 5), g(dn["Tz"][i], 4)])
+    sec.p("Ball (`%s`), swivel (`%s`) and no twist (`%s`):" % (a.cmd, s.cmd, n.cmd))
+    sec.table(["Sp", "ball: tilt [deg]", "Fz", "Tz", "spin", "swivel: Fz", "Tz", "spin", "no twist: Fz", "Tz"],
+              rows)
+    sec.p("Not done: runs of actuation A with twist are refused (the reference frames turn singular for an edge "
+          "pointing down, which the tumbling runs reach), and the relative equilibrium's stability is not "
+          "computed:")
+    sec.table(["command", "exit", "message"], [["`%s`" % r.cmd, str(r.rc), r.message()[:200]] for r in (b,)])
     return sec.text()
