@@ -702,7 +702,8 @@ TEST(err_torque_modes)
                "%s:8: drive.mode: 'transverse_torque' needs numerics.model = rod", f);
   CHECK_MSG_IS(load_min_plus(&sc, "mode.ini", "mode = transverse_torque\ntxy = 1\n[numerics]\n"
                                               "model = rod\n[rod]\ntwist = 1\n"),
-               "%s:13: rod.twist: the pin of transverse_torque has no twist yet (rod.twist = 0)", f);
+               "%s:13: rod.twist: runs of transverse_torque have no twist yet (rod.twist = 0; "
+               "whirl steady --actuation A has its steady states)", f);
   CHECK_MSG_IS(load_min_plus(&sc, "mode.ini", "mode = transverse_torque\npsi = 10\n[numerics]\n"
                                               "model = rod\n"),
                "%s:9: drive.psi: not with drive.mode = transverse_torque: the tilt results from "

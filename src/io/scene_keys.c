@@ -517,7 +517,8 @@ static int check_transverse(const whirl_scene *sc)
   }
   if (sc->twist) {
     return fail_key(sc, "rod.twist",
-                    "the pin of transverse_torque has no twist yet (rod.twist = 0)");
+                    "runs of transverse_torque have no twist yet (rod.twist = 0; whirl "
+                    "steady --actuation A has its steady states)");
   }
   if (whirl_scene_find(sc, "drive.psi") != NULL) {
     return fail_key(sc, "drive.psi",
