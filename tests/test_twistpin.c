@@ -2,7 +2,7 @@
  * equilibrium (docs/model.md section 2, "Twist with the pin"), against
  * independent references:
  *  - the pinned rod's residual with twist against central differences (its
- *    analytic Jacobian), for both homes of the couple's axial part;
+ *    analytic Jacobian), for the three pins (held, swivel, ball);
  *  - the gauge: a uniform turn of the material angles changes no residual;
  *  - the exact sums of the angle rows (the axial moment balance of the whole
  *    rod, twist moments telescoping): swivel, sum_j zeta ds omega_3 = 0, so
@@ -29,12 +29,13 @@ static double *vec(int n) { return calloc((size_t)n, sizeof(double)); }
 
 TEST(pinned_twist_jacobian)
 {
-  for (int ax = 0; ax <= 1; ax++) {
+  const whirl_pin_twist modes[3] = {WHIRL_PIN_HELD, WHIRL_PIN_SWIVEL, WHIRL_PIN_BALL};
+  for (int ax = 0; ax < 3; ax++) {
     whirl_rod_params p = {7, 1, 0.6, 0, 0, 0.71, 0.37};
     whirl_rod *rod = whirl_rod_alloc(&p);
     const double m[3] = {0.8, -0.3, 0.2};
     whirl_rod_set_pin(rod, m);
-    whirl_rod_set_pin_axial(rod, ax);
+    whirl_rod_set_pin_twist(rod, modes[ax]);
     const int n = whirl_rod_size(rod);
     double *y = vec(n), *yp = vec(n);
     whirl_rod_straight(rod, y);
@@ -46,7 +47,7 @@ TEST(pinned_twist_jacobian)
     const double worst = rod_jacobian_error(rod, 1.3, 2.7, y, yp, &big);
     /* central differences, h = 1e-6: O(h^2) truncation and rounding eps |R| / h,
      * 1e-8 of the largest entry as for the clamped rod (test_twist.c) */
-    CHECK(worst < 1e-8 * big, "axial %d: Jacobian error %g of entries up to %g", ax, worst, big);
+    CHECK(worst < 1e-8 * big, "pin mode %d: Jacobian error %g of entries up to %g", ax, worst, big);
     whirl_rod_free(rod);
     free(y);
     free(yp);
@@ -63,7 +64,7 @@ TEST(pin_angles_have_a_gauge)
     const double m[3] = {0.8, -0.3, 0.2};
     if (pin) {
       whirl_rod_set_pin(rod, m);
-      whirl_rod_set_pin_axial(rod, 1);
+      whirl_rod_set_pin_twist(rod, WHIRL_PIN_BALL);
     }
     const int n = whirl_rod_size(rod);
     double *y = vec(n), *yp = vec(n), *r0 = vec(n), *r1 = vec(n);
@@ -114,7 +115,7 @@ static int solve_rel(int n, int twist, double zeta, int ax, double sp, double tx
   int rc;
   q->spin = 0;
   if (twist) {
-    whirl_rod_set_pin_axial(rod, ax);
+    whirl_rod_set_pin_twist(rod, ax ? WHIRL_PIN_BALL : WHIRL_PIN_SWIVEL);
     rc = whirl_steady_pinned_spin(st, sp, m, &q->spin);
   } else {
     rc = whirl_steady_pinned(st, sp, m);
@@ -296,14 +297,14 @@ TEST(ida_settles_on_the_relative_equilibrium)
   for (int ax = 0; ax <= 1; ax++) {
     whirl_rod_params p = {n, 1, 0.5, 0, 0, 2.0 / 3, zeta};
     whirl_steady *st = whirl_steady_alloc(&p);
-    whirl_rod_set_pin_axial(whirl_steady_rod(st), ax);
+    whirl_rod_set_pin_twist(whirl_steady_rod(st), ax ? WHIRL_PIN_BALL : WHIRL_PIN_SWIVEL);
     const double m3[3] = {txy, 0, 0};
     double spin = 0;
     CHECK(whirl_steady_pinned_spin(st, sp, m3, &spin) == 0, "Newton: %s", whirl_error_message());
     const double *ys = whirl_steady_state(st);
     whirl_rod *rod = whirl_rod_alloc(&p);
     whirl_rod_set_pin(rod, m3);
-    whirl_rod_set_pin_axial(rod, ax);
+    whirl_rod_set_pin_twist(rod, ax ? WHIRL_PIN_BALL : WHIRL_PIN_SWIVEL);
     const int m = whirl_rod_size(rod);
     double *y = vec(m);
     last_frame lf = {m, vec(m), vec(m)};

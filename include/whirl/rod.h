@@ -120,19 +120,24 @@ void whirl_rod_set_azimuth(whirl_rod *rod, double a);
 /* Actuation A: the base becomes a pin at the anchor (the tangent free, no
  * ghost edge) on which the couple m (over kappa/L, in the clamp's frame,
  * i.e. turning with the torques) acts, as the force pair +-(m x e_0)/|e_0|^2
- * on the first segment (its part normal to the segment).  With twist the pin
- * does not hold the material frame: no twist at vertex 0, so a uniform turn
- * of all the material angles changes nothing (a gauge; the steady state is a
- * relative equilibrium, the angles growing at a uniform rate,
- * whirl_steady_pinned_spin). */
+ * on the first segment (its part normal to the segment). */
 void whirl_rod_set_pin(whirl_rod *rod, const double m[3]);
 
-/* With twist and a pin: where the couple's axial part m.t_0 goes.  on = 1
- * (the default of whirl steady, a ball joint): it acts on edge 0's material
- * frame, and the pin transmits no moment at all; on = 0 (a swivel): the pin
- * takes it, as without twist, and leaves the rod free to spin. Default 0. */
-void whirl_rod_set_pin_axial(whirl_rod *rod, int on);
-int whirl_rod_pin_axial(const whirl_rod *rod);
+/* With twist and a pin, what the pin does to the first edge's material frame
+ * and where the couple's axial part m.t_0 goes (docs/model.md, "Twist with
+ * the pin"):
+ *  HELD (the default): the pin holds the frame as the clamp does (the twist
+ *    at vertex 0 from t_0 = the pole), and takes m.t_0; a steady state is a
+ *    fixed point (whirl_steady_pinned);
+ *  SWIVEL: the pin takes m.t_0 but leaves the frame free (no twist at vertex
+ *    0): a uniform turn of all the angles changes nothing (a gauge), and a
+ *    steady state is a relative equilibrium, every angle turning at one rate
+ *    (whirl_steady_pinned_spin);
+ *  BALL (whirl steady's default): a ball joint, no moment at all: the frame
+ *    free and m.t_0 acting on it; a relative equilibrium too. */
+typedef enum { WHIRL_PIN_HELD = 0, WHIRL_PIN_SWIVEL = 1, WHIRL_PIN_BALL = 2 } whirl_pin_twist;
+void whirl_rod_set_pin_twist(whirl_rod *rod, whirl_pin_twist mode);
+whirl_pin_twist whirl_rod_pin_twist(const whirl_rod *rod);
 
 /* The tilt from z of the tangent at the anchor [rad], extrapolated to second
  * order from the first two segments (the tilt actuation A makes). */

@@ -37,7 +37,7 @@ int whirl_steady_goto(whirl_steady *st, double sp);
 int whirl_steady_pinned(whirl_steady *st, double sp, const double m[3]);
 
 /* Actuation A with twist: the steady relative equilibrium of the pinned rod
- * (whirl_rod_set_pin, whirl_rod_set_pin_axial) at Sp under the couple m: the
+ * (whirl_rod_set_pin, whirl_rod_set_pin_twist SWIVEL or BALL) at Sp under the couple m: the
  * shape still in the turning frame, the material angles all turning at the
  * rate *spin = Omega_s (over 1/tau, i.e. normalised like Sp), theta_0 = 0 (the
  * gauge).  Newton's method with Omega_s a bordered unknown, the couple raised

@@ -64,7 +64,7 @@ static int steady_a(const whirl_rod_params *rp, const cli_problem *pb, const cli
     return 1;
   }
   const int tw = rp->twist;
-  whirl_rod_set_pin_axial(whirl_steady_rod(sd), ball);
+  whirl_rod_set_pin_twist(whirl_steady_rod(sd), ball ? WHIRL_PIN_BALL : WHIRL_PIN_SWIVEL);
   whirl_tsv_observables_header(stdout, tw ? "tilt_deg\tTxy_applied\tspin"
                                           : "tilt_deg\tTxy_applied\tgrowth\tfrequency\tstable");
   const int count = txy ? txy->count : pb->sp.count;

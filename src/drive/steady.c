@@ -450,8 +450,9 @@ int whirl_steady_pinned_spin(whirl_steady *st, double sp, const double m[3], dou
     WHIRL_FAIL(WHIRL_EINVAL, "steady: Sp = %g and the couple must be finite, Sp nonzero", sp);
   }
   const int nb = whirl_rod_block(st->rod), nn = st->n / nb;
-  if (nb != 5) {
-    WHIRL_FAIL(WHIRL_EINVAL, "steady: the relative equilibrium needs the rod with twist");
+  if (nb != 5 || whirl_rod_pin_twist(st->rod) == WHIRL_PIN_HELD) {
+    WHIRL_FAIL(WHIRL_EINVAL, "steady: the relative equilibrium needs the rod with twist and a "
+                             "pin that leaves the frame free (swivel or ball)");
   }
   spin_ws w;
   if (spin_alloc(&w, st->rod) != WHIRL_OK) {

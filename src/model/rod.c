@@ -98,9 +98,9 @@ void whirl_rod_set_pin(whirl_rod *rod, const double m[3])
   memcpy(rod->m, m, sizeof rod->m);
 }
 
-void whirl_rod_set_pin_axial(whirl_rod *rod, int on) { rod->pin_axial = on != 0; }
+void whirl_rod_set_pin_twist(whirl_rod *rod, whirl_pin_twist mode) { rod->pin_twist = mode; }
 
-int whirl_rod_pin_axial(const whirl_rod *rod) { return rod->pin_axial; }
+whirl_pin_twist whirl_rod_pin_twist(const whirl_rod *rod) { return rod->pin_twist; }
 
 /* The tangent at the anchor extrapolated from the first two segments'
  * (3 t_0 - t_1)/2: second order, where t_0 alone is first order. */

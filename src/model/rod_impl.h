@@ -27,8 +27,8 @@ struct whirl_rod {
   double azimuth; /* the clamp's azimuth about z (0 but in tests) */
   int pin;        /* actuation A: a pin with the couple m, tangent free */
   double m[3];
-  int pin_axial;  /* with twist: 1 (ball joint) the couple's axial part acts on
-                     edge 0's material frame; 0 (swivel) the pin takes it */
+  whirl_pin_twist pin_twist; /* with twist: what the pin does to the material
+                                frame (whirl/rod.h) */
   /* work arrays, one per node or edge */
   double *x;   /* (N+2) x 3 positions, from the ghost node */
   double *v;   /* (N+2) x 3 velocities seen by the fluid */

@@ -501,13 +501,13 @@ int whirl_rod_jacobian(whirl_rod *rod, double omega, double cj, const double *y,
   whirl_rod_unpack(rod, y);
   whirl_rod_velocities(rod, omega, yp);
   if (rod->nb == 5) {
-    for (int i = rod->pin; i < rod->n; i++) { /* a pin does not hold the frame */
-      jac_twist_vertex(rod, i, jac);
+    for (int i = rod->pin && rod->pin_twist != WHIRL_PIN_HELD; i < rod->n; i++) {
+      jac_twist_vertex(rod, i, jac); /* no vertex 0 if the pin leaves the frame free */
     }
     for (int j = 0; j < rod->n; j++) {
       jac_spin(rod, j, omega, cj, jac);
     }
-    if (rod->pin && rod->pin_axial) {
+    if (rod->pin && rod->pin_twist == WHIRL_PIN_BALL) {
       jac_pin_axial(rod, jac);
     }
   }

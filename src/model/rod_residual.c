@@ -116,7 +116,7 @@ static void twist_drag(whirl_rod *rod, double omega)
   }
 }
 
-/* The ball-joint pin (actuation A with twist, pin_axial): the couple's axial
+/* The ball-joint pin (actuation A with twist, WHIRL_PIN_BALL): the couple's axial
  * part M_a = m.t_0 about the first edge acts on its material frame.  Its
  * power M_a omega_3(edge 0) gives the generalised forces: M_a on theta_0 and,
  * through the reference frame's spin in omega_3, M_a dw on node 1 (the
@@ -141,11 +141,12 @@ void whirl_rod_node_forces(whirl_rod *rod, double omega)
   memset(rod->f, 0, 3 * (size_t)(n + 2) * sizeof *rod->f);
   if (rod->nb == 5) {
     memset(rod->fth, 0, (size_t)n * sizeof *rod->fth);
-    for (int i = rod->pin; i < n; i++) { /* a pin does not hold the material frame */
+    /* a swivel or ball pin does not hold the material frame: no twist at vertex 0 */
+    for (int i = rod->pin && rod->pin_twist != WHIRL_PIN_HELD; i < n; i++) {
       twist_vertex(rod, i);
     }
     twist_drag(rod, omega);
-    if (rod->pin && rod->pin_axial) {
+    if (rod->pin && rod->pin_twist == WHIRL_PIN_BALL) {
       pin_axial_couple(rod);
     }
   }
