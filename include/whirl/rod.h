@@ -110,6 +110,22 @@ double whirl_rod_drift(const whirl_rod *rod, const double *y);
 void whirl_rod_power(whirl_rod *rod, double omega, const double *y, const double *yp,
                      double *clamp_power, double *dissipation);
 
+/* The curvature at the nodes 0..N into kappa[N+1], over 1/L: at vertex i
+ * (node i, between edges i - 1 and i; at the anchor the mirrored ghost edge
+ * and edge 0) the discrete curvature binormal's magnitude 2 tan(phi_i/2),
+ * phi_i the turning angle, over the Voronoi length ds, i.e. exactly the
+ * bending energy's: E_bend = sum_i (w_i ds / 2) kappa_i^2 with w_0 = 1/2,
+ * w_i = 1 (docs/model.md).  kappa_N = 0 (the free end), and kappa_0 = 0 at
+ * a pin (actuation A: no bending there). */
+void whirl_rod_curvature(whirl_rod *rod, const double *y, double *kappa);
+
+/* The velocities of the nodes 0..N relative to the fluid at rest, xdot +
+ * Omega e_z x x, in the axes of the clamp's frame (the lab velocity turned
+ * back by the clamp's angle), over L/tau, into v[3 (N+1)]; the anchor's is
+ * Omega e_z x x_0.  A steady state (yp = 0) gives Omega e_z x x. */
+void whirl_rod_node_velocities(whirl_rod *rod, double omega, const double *y, const double *yp,
+                               double *v);
+
 /* Elastic energy (bending) of the configuration y. */
 double whirl_rod_energy(const whirl_rod *rod, const double *y);
 

@@ -15,7 +15,9 @@
 
 /* The frames of a run, in growing arrays: time [s], r (lab frame, over L),
  * tension, twist (has_twist), the five observables, clamp angle and rate
- * [rad/s], drift, torque, tilt; n frames held, room for cap. */
+ * [rad/s], drift, torque, tilt, sp (the rate as a Sperm number, rate tau),
+ * curvature (N+1 a frame, over 1/L) and velocity (lab frame, (N+1) x 3 a
+ * frame, L/s); n frames held, room for cap. */
 typedef struct {
   int nodes, segments, has_twist;
   int torque_mode; /* actuation B: /series/torque is the applied axial torque */
@@ -23,6 +25,7 @@ typedef struct {
   double tau;      /* the time unit of the rod [s] (/series attribute tau) */
   int n, cap;
   double *time, *r, *tension, *twist, *obs[5], *angle, *rate, *drift, *torque, *tilt;
+  double *sp, *curvature, *velocity;
 } whirl_series;
 
 /* The disk space an output file holds in reserve as it grows
@@ -90,7 +93,9 @@ int whirl_series_read_checkpoint(const char *file, const whirl_series *s, int n,
                                  whirl_series_state *c);
 
 /* The frames of file up to time t_end [s] back into s (s->n of them, at
- * most max_frames). */
+ * most max_frames).  A file of an older version lacks /series/sp,
+ * /series/curvature and /series/velocity: those frames are read as NaN
+ * (the caller derives sp and the curvature from the rate and r). */
 int whirl_series_read(const char *file, whirl_series *s, double t_end, long max_frames);
 
 #endif

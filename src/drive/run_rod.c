@@ -23,6 +23,7 @@ typedef struct {
   const whirl_dyn_config *cfg;
   whirl_series s;
   double *x;    /* one frame's positions, rotating frame */
+  double *v;    /* one frame's velocities, in the rotating frame's axes */
   double *zero; /* m zeros: the rates of a frame that has none yet */
   /* the integrator's state at the last frame collected, and at the last
    * checkpoint stored (rates: yp are the state's rates, else zeros) */
@@ -59,20 +60,32 @@ static int checkpoint(frames *fr);
 /* one per-frame view of the XDMF file (a virtual dataset: its header, its
  * mapping and its two attributes; measured 440 B) */
 #define VIEW_BYTES 1024
+/* the series of one number a frame (whirl/series.h: time, clamp angle and
+ * rate, drift, torque, tilt, sp, Fz, Tz, Txy, delta, dtheta) */
+#define SCALAR_SERIES 12
 
-/* The frame f into memory (in the lab frame) as frame k. */
+/* The frame f into memory (in the lab frame) as frame k.  yp: the rates
+ * of f (zeros for a frame without: the first of a torque run, the rod at
+ * rest in the clamp's frame, whose rate is then that of the given state). */
 static void keep_frame(frames *fr, int k, const whirl_dyn_frame *f, const double *yp)
 {
   whirl_series *s = &fr->s;
   const double c = cos(f->phi), sn = sin(f->phi);
   whirl_rod_positions(fr->rod, f->y, fr->x);
+  /* the lab velocity R(phi) (xdot + Omega e_z x x) of r = R(phi) x, in L/s */
+  whirl_rod_node_velocities(fr->rod, f->omega, f->y, yp, fr->v);
+  const size_t row = (size_t)k * (size_t)s->nodes * 3;
   for (int i = 0; i < s->nodes; i++) { /* to the lab frame */
-    const double *p = fr->x + 3 * i;
-    double *q = s->r + ((size_t)k * (size_t)s->nodes + (size_t)i) * 3;
+    const double *p = fr->x + 3 * i, *w = fr->v + 3 * i;
+    double *q = s->r + row + 3 * (size_t)i, *u = s->velocity + row + 3 * (size_t)i;
     q[0] = c * p[0] - sn * p[1];
     q[1] = sn * p[0] + c * p[1];
     q[2] = p[2];
+    u[0] = (c * w[0] - sn * w[1]) / s->tau;
+    u[1] = (sn * w[0] + c * w[1]) / s->tau;
+    u[2] = w[2] / s->tau;
   }
+  whirl_rod_curvature(fr->rod, f->y, s->curvature + (size_t)k * (size_t)s->nodes);
   /* the tension, positive when the segment is pulled: the constraints'
    * multipliers lambda are its opposite (docs/model.md, the residual) */
   double *tn = s->tension + (size_t)k * (size_t)s->segments;
@@ -92,6 +105,7 @@ static void keep_frame(frames *fr, int k, const whirl_dyn_frame *f, const double
   s->time[k] = f->t * s->tau;
   s->angle[k] = f->phi;
   s->rate[k] = f->omega / s->tau;
+  s->sp[k] = f->omega; /* the rate over 1/tau: omega tau = omega eta_perp L^4/kappa */
   s->drift[k] = f->drift;
   s->torque[k] = f->torque;
   s->tilt[k] = s->pin_mode ? whirl_rod_base_tilt(fr->rod, f->y) : 0;
@@ -140,6 +154,7 @@ static void frames_free(frames *fr)
 {
   whirl_series_free(&fr->s);
   free(fr->x);
+  free(fr->v);
   free(fr->zero);
   free(fr->last.y);
   free(fr->last.yp);
@@ -299,25 +314,59 @@ void whirl_run_estimate(const whirl_scene *sc, double *memory, double *disk)
   config(sc, &c);
   /* the frames a run can store (the output loop's own count) */
   const long nframes = whirl_dyn_frame_count(&c);
-  const size_t rows[4] = {3 * (size_t)(sc->segments + 1), (size_t)sc->segments,
-                          sc->twist ? (size_t)sc->segments : 0, 1};
-  /* /series: r, tension, twist and 11 numbers a frame (time, clamp angle
-   * and rate, drift, torque, tilt, 5 observables), each its own dataset */
+  const size_t rows[5] = {3 * (size_t)(sc->segments + 1), (size_t)sc->segments,
+                          sc->twist ? (size_t)sc->segments : 0, 3 * (size_t)(sc->segments + 1),
+                          (size_t)(sc->segments + 1)};
+  /* /series: r, tension, twist, velocity, curvature and 12 numbers a frame
+   * (time, clamp angle and rate, drift, torque, tilt, sp, 5 observables),
+   * each its own dataset */
   double d = 0;
-  for (int k = 0; k < 3; k++) {
+  for (int k = 0; k < 5; k++) {
     d += rows[k] > 0 ? (double)whirl_h5_append_bound(rows[k], (size_t)nframes) : 0;
   }
-  d += 11 * (double)whirl_h5_append_bound(1, (size_t)nframes);
+  d += SCALAR_SERIES * (double)whirl_h5_append_bound(1, (size_t)nframes);
   /* /checkpoint: y and yp of the state (and the crank's angle and rate) */
   d += 2 * 8 * (unknowns + 2) + 2 * DATASET_BYTES;
-  /* /xdmf: a view per frame of r, tension (and twist), connectivity, radius */
-  d += (double)nframes * (2 + (sc->twist ? 1 : 0)) * VIEW_BYTES + 2 * DATASET_BYTES +
+  /* /xdmf: a view per frame of r, tension (and twist), curvature, velocity;
+   * connectivity, radius */
+  d += (double)nframes * (4 + (sc->twist ? 1 : 0)) * VIEW_BYTES + 2 * DATASET_BYTES +
        8 * 3 * nodes;
   *disk = d + FILE_HEADER_BYTES + text + WHIRL_SERIES_RESERVE_BYTES;
   /* nframes in memory, and the band matrices (IDA's with its pivoting
    * rows, whirl's copy, the initial solve's) and some 40 vectors */
-  const double per_frame = 8 * (3 * nodes + (1 + (sc->twist ? 1 : 0)) * sc->segments + 11);
+  const double per_frame =
+      8 * (7 * nodes + (1 + (sc->twist ? 1 : 0)) * sc->segments + SCALAR_SERIES);
   *memory = (double)nframes * per_frame + 8 * unknowns * (3 * band + 40);
+}
+
+/* The frames read back from a file of an older version, which lacks
+ * /series/sp and /series/curvature (read as NaN): both follow from what it
+ * stored, sp = clamp_rate tau and the curvature from r turned back to the
+ * clamp's frame (w: work of the rod's size).  Their velocities stay NaN:
+ * the rates of those frames were not stored. */
+static void derive_old_frames(frames *fr, double *w)
+{
+  whirl_series *s = &fr->s;
+  const int n = whirl_rod_size(fr->rod), nb = whirl_rod_block(fr->rod);
+  for (int k = 0; k < s->n; k++) {
+    if (isnan(s->sp[k])) {
+      s->sp[k] = s->rate[k] * s->tau;
+    }
+    double *kap = s->curvature + (size_t)k * (size_t)s->nodes;
+    if (!isnan(kap[0])) {
+      continue;
+    }
+    const double c = cos(s->angle[k]), sn = sin(s->angle[k]);
+    memset(w, 0, (size_t)n * sizeof *w);
+    for (int i = 1; i < s->nodes; i++) {
+      const double *q = s->r + ((size_t)k * (size_t)s->nodes + (size_t)i) * 3;
+      double *x = w + nb * (i - 1);
+      x[0] = c * q[0] + sn * q[1];
+      x[1] = -sn * q[0] + c * q[1];
+      x[2] = q[2];
+    }
+    whirl_rod_curvature(fr->rod, w, kap);
+  }
 }
 
 /* Where a resumed run restarts: the state (and its rates, when the file
@@ -341,6 +390,7 @@ static int resume_from(const char *out_path, frames *fr, whirl_dyn_state *s, int
   if ((st = whirl_series_read(out_path, &fr->s, t * fr->s.tau, fr->max_frames)) != WHIRL_OK) {
     return st;
   }
+  derive_old_frames(fr, fr->last.y); /* last.y is set below */
   fr->base = fr->flushed = 0;
   cfg->t_start = t;
   cfg->resumed = 1;
@@ -408,12 +458,13 @@ static int frames_init(frames *fr, const whirl_scene *sc, whirl_rod *rod,
   fr->last.m = fr->ck.m = m;
   fr->max_frames = whirl_dyn_frame_count(cfg);
   fr->x = malloc(3 * (size_t)fr->s.nodes * sizeof *fr->x);
+  fr->v = malloc(3 * (size_t)fr->s.nodes * sizeof *fr->v);
   fr->zero = calloc((size_t)m, sizeof *fr->zero);
   fr->last.y = malloc((size_t)m * sizeof *fr->last.y);
   fr->last.yp = malloc((size_t)m * sizeof *fr->last.yp);
   fr->ck.y = malloc((size_t)m * sizeof *fr->ck.y);
   fr->ck.yp = malloc((size_t)m * sizeof *fr->ck.yp);
-  return !fr->x || !fr->zero || !fr->last.y || !fr->last.yp || !fr->ck.y || !fr->ck.yp;
+  return !fr->x || !fr->v || !fr->zero || !fr->last.y || !fr->last.yp || !fr->ck.y || !fr->ck.yp;
 }
 
 /* The initial state: from out_path's checkpoint (resume), else the rod at

@@ -3,6 +3,7 @@
  * and all of it (and /scene) read back to resume. */
 #include "whirl/series.h"
 
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -35,7 +36,9 @@ int whirl_series_reserve(whirl_series *s, size_t need)
   int ok = grow(&s->time, cap) && grow(&s->r, cap * (size_t)s->nodes * 3) &&
            grow(&s->tension, cap * (size_t)s->segments) && grow(&s->angle, cap) &&
            grow(&s->rate, cap) && grow(&s->drift, cap) && grow(&s->torque, cap) &&
-           grow(&s->tilt, cap) && (!s->has_twist || grow(&s->twist, cap * (size_t)s->segments));
+           grow(&s->tilt, cap) && grow(&s->sp, cap) &&
+           grow(&s->curvature, cap * (size_t)s->nodes) &&
+           grow(&s->velocity, cap * (size_t)s->nodes * 3) && (!s->has_twist || grow(&s->twist, cap * (size_t)s->segments));
   for (int k = 0; k < 5 && ok; k++) {
     ok = grow(&s->obs[k], cap);
   }
@@ -56,6 +59,9 @@ void whirl_series_free(whirl_series *s)
   free(s->drift);
   free(s->torque);
   free(s->tilt);
+  free(s->sp);
+  free(s->curvature);
+  free(s->velocity);
   for (int k = 0; k < 5; k++) {
     free(s->obs[k]);
   }
@@ -70,39 +76,51 @@ typedef struct {
   int rank;
   size_t dims[2];
   const char *units, *description;
+  int since; /* 1: added after files were written without it (read as NaN there) */
 } series_def;
 
-enum { MAX_SERIES = 16 };
+enum { MAX_SERIES = 20 };
 
 static int series_table(const whirl_series *s, series_def *t)
 {
   const size_t nn = (size_t)s->nodes, ns = (size_t)s->segments;
   int k = 0;
-  t[k++] = (series_def){"/series/time", s->time, 1, {0, 0}, "s", "output times"};
+  t[k++] = (series_def){"/series/time", s->time, 1, {0, 0}, "s", "output times", 0};
   t[k++] = (series_def){"/series/r", s->r, 3, {nn, 3}, "L",
-                        "node positions x, y, z in the lab frame, [time][node][xyz]"};
+                        "node positions x, y, z in the lab frame, [time][node][xyz]", 0};
   t[k++] = (series_def){"/series/tension", s->tension, 2, {ns, 0}, "kappa/L^2",
                         "tension of each segment, positive when it is pulled (minus the length "
-                        "constraints' multipliers)"};
+                        "constraints' multipliers)", 0};
   t[k++] = (series_def){"/series/clamp_angle", s->angle, 1, {0, 0}, "rad",
-                        "angle of the clamp about z"};
+                        "angle of the clamp about z", 0};
   t[k++] = (series_def){"/series/clamp_rate", s->rate, 1, {0, 0}, "rad/s",
-                        "rotation rate of the clamp"};
+                        "rotation rate of the clamp", 0};
   t[k++] = (series_def){"/series/drift", s->drift, 1, {0, 0}, "1",
-                        "max relative segment-length error"};
+                        "max relative segment-length error", 0};
+  t[k++] = (series_def){"/series/sp", s->sp, 1, {0, 0}, "1",
+                        "the rotation rate as a Sperm number, omega(t) eta_perp L^4/kappa = "
+                        "clamp_rate tau, signed as omega (axial_torque: the crank's computed "
+                        "rate; speed: the schedule's)", 1};
+  t[k++] = (series_def){"/series/curvature", s->curvature, 2, {nn, 0}, "1/L",
+                        "curvature at each node, 2 tan(phi/2)/ds with phi the turning angle "
+                        "(node 0: from the clamp's mirrored ghost edge; 0 at the free end), "
+                        "as in the bending energy, [time][node]", 1};
+  t[k++] = (series_def){"/series/velocity", s->velocity, 3, {nn, 3}, "L/s",
+                        "velocity of each node in the lab frame (d/dt of /series/r, the "
+                        "rotation of the clamp's frame included), [time][node][xyz]", 1};
   if (s->torque_mode) {
     t[k++] = (series_def){"/series/torque", s->torque, 1, {0, 0}, "kappa/L",
-                          "axial torque applied to the crank (actuation B)"};
+                          "axial torque applied to the crank (actuation B)", 0};
   }
   if (s->pin_mode) {
     t[k++] = (series_def){"/series/torque", s->torque, 1, {0, 0}, "kappa/L",
-                          "amplitude T_xy of the transverse torques on the pin (actuation A)"};
+                          "amplitude T_xy of the transverse torques on the pin (actuation A)", 0};
     t[k++] = (series_def){"/series/tilt", s->tilt, 1, {0, 0}, "rad",
-                          "tilt from z of the tangent at the pin (actuation A)"};
+                          "tilt from z of the tangent at the pin (actuation A)", 0};
   }
   if (s->has_twist) {
     t[k++] = (series_def){"/series/twist", s->twist, 2, {ns, 0}, "rad/L",
-                          "twist density at the vertices (0: between clamp and segment 0)"};
+                          "twist density at the vertices (0: between clamp and segment 0)", 0};
   }
   static const char *const names[5] = {"/series/Fz", "/series/Tz", "/series/Txy",
                                        "/series/delta", "/series/dtheta"};
@@ -114,7 +132,7 @@ static int series_table(const whirl_series *s, series_def *t)
       "distance of the free end from the axis at each frame",
       "wrapping angle theta(L) - theta(0), unwrapped, at each frame"};
   for (int j = 0; j < 5; j++) {
-    t[k++] = (series_def){names[j], s->obs[j], 1, {0, 0}, units[j], what[j]};
+    t[k++] = (series_def){names[j], s->obs[j], 1, {0, 0}, units[j], what[j], 0};
   }
   return k;
 }
@@ -231,6 +249,9 @@ static void xdmf_describe(const whirl_series *s, whirl_xdmf *x, const double *ti
   if (s->has_twist) {
     x->array[x->narrays++] = (whirl_xdmf_array){"twist", "/series/twist", WHIRL_XDMF_CELL, 1};
   }
+  x->array[x->narrays++] =
+      (whirl_xdmf_array){"curvature", "/series/curvature", WHIRL_XDMF_POINT, 1};
+  x->array[x->narrays++] = (whirl_xdmf_array){"velocity", "/series/velocity", WHIRL_XDMF_POINT, 3};
 }
 
 int whirl_series_xdmf_views(whirl_h5 *h, const whirl_series *s, int frames, double radius)
@@ -408,12 +429,21 @@ static int read_all(const char *file, const char *path, double **data, size_t *c
   return st;
 }
 
-/* The first rows rows (of row doubles each) of a dataset into dst. */
-static int read_rows(const char *file, const char *path, double *dst, size_t rows, size_t row)
+/* The first rows rows (of row doubles each) of a dataset into dst; NaN
+ * when optional and absent (a file of an older version). */
+static int read_rows(const char *file, const char *path, double *dst, size_t rows, size_t row,
+                     int optional)
 {
   double *all;
   size_t n;
   int st = read_all(file, path, &all, &n);
+  if (st != WHIRL_OK && optional) { /* absent: written before it was */
+    whirl_error_clear();
+    for (size_t i = 0; i < rows * row; i++) {
+      dst[i] = (double)NAN;
+    }
+    return WHIRL_OK;
+  }
   if (st != WHIRL_OK) {
     return st;
   }
@@ -450,7 +480,8 @@ int whirl_series_read(const char *file, whirl_series *s, double t_end, long max_
   series_def tab[MAX_SERIES];
   const int nser = series_table(s, tab);
   for (int k = 0; k < nser; k++) {
-    if ((st = read_rows(file, tab[k].path, tab[k].data, nt, series_row(&tab[k]))) != WHIRL_OK) {
+    if ((st = read_rows(file, tab[k].path, tab[k].data, nt, series_row(&tab[k]),
+                        tab[k].since)) != WHIRL_OK) {
       return st;
     }
   }

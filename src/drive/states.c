@@ -18,6 +18,7 @@ struct whirl_states {
   int nodes, nextra, count, cap;
   whirl_states_column extra[WHIRL_STATES_MAX_EXTRA];
   double *r, *tension, *twist; /* count x nodes x 3, count x N, count x N */
+  double *curvature, *velocity; /* count x nodes, count x nodes x 3 */
   double *obs;                 /* count x (6 + nextra): Sp Fz Tz Txy delta dtheta extra */
 };
 
@@ -49,6 +50,8 @@ void whirl_states_free(whirl_states *s)
     free(s->r);
     free(s->tension);
     free(s->twist);
+    free(s->curvature);
+    free(s->velocity);
     free(s->obs);
     free(s);
   }
@@ -92,6 +95,8 @@ int whirl_states_add(whirl_states *s, whirl_rod *rod, const double *y, const whi
     const size_t cap = s->cap ? 2 * (size_t)s->cap : 16;
     if (!grow(&s->r, cap * (size_t)s->nodes * 3) || !grow(&s->tension, cap * (size_t)n) ||
         (s->p.twist && !grow(&s->twist, cap * (size_t)n)) ||
+        !grow(&s->curvature, cap * (size_t)s->nodes) ||
+        !grow(&s->velocity, cap * (size_t)s->nodes * 3) ||
         !grow(&s->obs, cap * (size_t)(NOBS + s->nextra))) {
       WHIRL_FAIL(WHIRL_ENOMEM, "states: no memory for %zu states of %d segments", cap, n);
     }
@@ -107,6 +112,16 @@ int whirl_states_add(whirl_states *s, whirl_rod *rod, const double *y, const whi
   }
   if (s->p.twist) {
     whirl_rod_twist(rod, y, s->twist + k * (size_t)n);
+  }
+  whirl_rod_curvature(rod, y, s->curvature + k * (size_t)s->nodes);
+  /* a steady state is still in the clamp's frame: its velocity is the
+   * rotation's, Omega e_z x r, with Omega = Sp (over 1/tau) */
+  const double *r = s->r + k * (size_t)s->nodes * 3;
+  double *v = s->velocity + k * (size_t)s->nodes * 3;
+  for (int i = 0; i < s->nodes; i++) {
+    v[3 * i] = -o->sp * r[3 * i + 1];
+    v[3 * i + 1] = o->sp * r[3 * i];
+    v[3 * i + 2] = 0;
   }
   put_row(s, s->count, o, extra);
   s->count++;
@@ -191,6 +206,18 @@ static int write_states(whirl_h5 *h, const whirl_states *s)
                         "twist density at the vertices (0: between clamp and segment 0), "
                         "[state][vertex]");
   }
+  const size_t dk[2] = {S, nodes};
+  if (st == WHIRL_OK) {
+    st = whirl_h5_write(h, "/states/curvature", 2, dk, s->curvature, "1/L",
+                        "curvature at each node, 2 tan(phi/2)/ds with phi the turning angle "
+                        "(node 0: from the clamp's mirrored ghost edge; 0 at the free end), "
+                        "as in the bending energy, [state][node]");
+  }
+  if (st == WHIRL_OK) {
+    st = whirl_h5_write(h, "/states/velocity", 3, dr, s->velocity, "L/tau",
+                        "velocity of each node in the lab frame at t = 0, Sp e_z x r (the "
+                        "state turns rigidly with the clamp), [state][node][xyz]");
+  }
   free(col);
   free(arc);
   return st;
@@ -204,6 +231,9 @@ static void describe(const whirl_states *s, whirl_xdmf *x, const double *times)
   if (s->p.twist) {
     x->array[x->narrays++] = (whirl_xdmf_array){"twist", "/states/twist", WHIRL_XDMF_CELL, 1};
   }
+  x->array[x->narrays++] =
+      (whirl_xdmf_array){"curvature", "/states/curvature", WHIRL_XDMF_POINT, 1};
+  x->array[x->narrays++] = (whirl_xdmf_array){"velocity", "/states/velocity", WHIRL_XDMF_POINT, 3};
 }
 
 int whirl_states_write(const whirl_states *s, const char *path, const char *command,

@@ -234,3 +234,27 @@ void whirl_rod_power(whirl_rod *rod, double omega, const double *y, const double
   }
   *dissipation = diss;
 }
+
+void whirl_rod_curvature(whirl_rod *rod, const double *y, double *kappa)
+{
+  whirl_rod_unpack(rod, y);
+  /* vertex i joins edges i - 1 and i (vertex 0: the ghost edge and edge 0);
+   * |kappa b_i| = 2 |e x f| / (|e||f| + e.f) = 2 tan(phi_i / 2), over its
+   * Voronoi length (|e_{i-1}| + |e_i|)/2 = ds, exactly as whirl_rod_energy */
+  for (int i = 0; i < rod->n; i++) {
+    const double *e = E(rod, i - 1), *f = E(rod, i);
+    double kb[3];
+    cross3(e, f, kb);
+    const double den = sqrt(dot3(e, e) * dot3(f, f)) + dot3(e, f);
+    kappa[i] = i < rod->pin ? 0 : 2 * sqrt(dot3(kb, kb)) / den / rod->ds;
+  }
+  kappa[rod->n] = 0; /* the free end carries no moment */
+}
+
+void whirl_rod_node_velocities(whirl_rod *rod, double omega, const double *y, const double *yp,
+                               double *v)
+{
+  whirl_rod_unpack(rod, y);
+  whirl_rod_velocities(rod, omega, yp);
+  memcpy(v, V(rod, 0), 3 * ((size_t)rod->n + 1) * sizeof *v);
+}
