@@ -139,6 +139,21 @@ for name in sys.argv[1:]:
     f.visititems(visit)
 assert count > 40 and not missing, (count, missing)
 PY
+# the per-frame Sp, curvature and lab velocity of every kind of rod run
+# (docs/output.md): present, with their units, one row a frame
+/usr/bin/python3 - "$TMPD/sp10.h5" "$TMPD/tw.h5" "$TMPD/tq.h5" "$TMPD/tqe.h5" "$TMPD/pin.h5" <<'PY' && ok "every rod run has /series/sp, curvature, velocity with units" || bad "sp, curvature, velocity" "missing or misshapen"
+import sys, h5py, numpy as np
+for name in sys.argv[1:]:
+    f = h5py.File(name, "r")
+    T, P = f["series/r"].shape[:2]
+    for k, units, shape in (("sp", b"1", (T,)), ("curvature", b"1/L", (T, P)),
+                            ("velocity", b"L/s", (T, P, 3))):
+        d = f["series/" + k]
+        assert d.shape == shape and d.attrs["units"] == units and len(d.attrs["description"]) > 20, (name, k, d.shape, d.attrs["units"])
+        assert np.isfinite(d[...]).all(), (name, k)
+    # the rate as a Sperm number: clamp_rate tau
+    assert np.allclose(f["series/sp"][:], f["series/clamp_rate"][:] * f["series"].attrs["tau"], rtol=1e-14, atol=0), name
+PY
 
 # a run killed over an earlier file: no XDMF beside it pointing at frames the
 # new file lacks (issue 9, defect 13); a failed one rewrites it

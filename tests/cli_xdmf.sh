@@ -13,6 +13,7 @@ RUN="--set rod.segments=20 --set numerics.t_end=60 --set output.interval=5"
 expect "rod run" 0 $BIN run scenes/default.ini -o "$TMPD/rod.h5" $RUN
 expect "rod run with twist" 0 $BIN run scenes/default.ini -o "$TMPD/twist.h5" $RUN \
   --set rod.twist=true
+expect "steady states" 0 $BIN steady --sp 1:100:3 --segments 20 -o "$TMPD/states.h5"
 expect "linear --shape" 0 $BIN linear --shape --sp 10 --frames 12 --points 31 -o "$TMPD/shape.h5"
 
 # validate FILE.xmf KIND: prints one "ok"/"FAIL" line per check
@@ -50,9 +51,10 @@ for i in items:
         bad.append((path, dims, f[path].shape if path in f else None))
 check(not bad, "every HDF path exists with the declared Dimensions %s" % bad[:3])
 
-group = "/series" if kind != "shape" else "/shape"
+group = {"shape": "/shape", "states": "/states"}.get(kind, "/series")
 r = f[group + "/r"][...]
-times = f[group + ("/time" if kind != "shape" else "/t")][...]
+times = (np.arange(r.shape[0], dtype=float) if kind == "states"
+         else f[group + ("/time" if kind != "shape" else "/t")][...])
 T, P = r.shape[0], r.shape[1]
 coll = root.find("Domain/Grid")
 check(coll is not None and coll.get("GridType") == "Collection" and
@@ -66,7 +68,7 @@ def data(item):
     return f[item.text.strip().split(":", 1)[1]][...]
 
 topo_ok = geo_ok = True
-arrays = {}
+arrays, types = {}, {}
 for k, g in enumerate(grids):
     t = g.find("Topology")
     c = t.find("DataItem")
@@ -79,6 +81,7 @@ for k, g in enumerate(grids):
     geo_ok &= np.array_equal(data(g.find("Geometry/DataItem")), r[k])
     for a in g.findall("Attribute"):
         arrays.setdefault(a.get("Name"), []).append((k, a.get("Center"), data(a.find("DataItem"))))
+        types.setdefault(a.get("Name"), set()).add(a.get("AttributeType"))
 check(topo_ok, "every grid: two-node Polyline cells with connectivity j, j+1 in range [0, %d)" % P)
 check(geo_ok, "grid k's geometry is %s/r[k]" % group)
 
@@ -90,11 +93,21 @@ def frames_of(name, centre, src):
 if kind == "shape":
     check(sorted(arrays) == [], "no arrays (a shape file has /shape/r only): %s" % sorted(arrays))
 else:
-    frames_of("tension", "Cell", f["/series/tension"][...])
-    want = ["radius", "tension"] + (["twist"] if kind == "twist" else [])
+    frames_of("tension", "Cell", f[group + "/tension"][...])
+    want = ["curvature", "radius", "tension", "velocity"] + (["twist"] if kind == "twist" else [])
     if kind == "twist":
-        frames_of("twist", "Cell", f["/series/twist"][...])
-    a_over_l = f["/params"].attrs["radius"] / f["/params"].attrs["length"]
+        frames_of("twist", "Cell", f[group + "/twist"][...])
+    # the curvature and the lab velocity: point arrays of N+1 values (and
+    # N+1 x 3, a Vector), the shapes of the HDF5 datasets per frame
+    kap, vel = f[group + "/curvature"], f[group + "/velocity"]
+    check(kap.shape == (T, P) and vel.shape == (T, P, 3),
+          "%s/curvature %s and velocity %s are [frame][node](xyz)" % (group, kap.shape, vel.shape))
+    frames_of("curvature", "Node", kap[...])
+    frames_of("velocity", "Node", vel[...])
+    check(types.get("curvature") == {"Scalar"} and types.get("velocity") == {"Vector"},
+          "curvature a Scalar, velocity a Vector: %s" % types)
+    a_over_l = (f["/params"].attrs["radius_over_length"] if kind == "states" else
+                f["/params"].attrs["radius"] / f["/params"].attrs["length"])
     rad = arrays.get("radius", [])
     check(len(rad) == T and all(c == "Node" and v.shape == (P,) and np.all(v == a_over_l)
                                 for k, c, v in rad),
@@ -104,7 +117,7 @@ print("RESULT %d" % len(fails))
 PY
 }
 
-for k in rod twist shape; do
+for k in rod twist states shape; do
   if [ -f "$TMPD/$k.xmf" ]; then
     validate "$TMPD/$k.xmf" "$k" >"$TMPD/$k.val" 2>&1
     while IFS= read -r line; do
