@@ -58,12 +58,14 @@ def expect(xmf):
         times = f[group + ("/time" if group == "/series" else "/t")][...]
         nframes, npoints = r.shape[0], r.shape[1]
         out = {"h5": h5path, "times": [float(t) for t in times], "points": int(npoints),
-               "cells": int(npoints - 1), "frames": {}, "point_arrays": [], "cell_arrays": []}
+               "cells": int(npoints - 1), "frames": {}, "point_arrays": [], "cell_arrays": [],
+               "components": {}}
         names = [n for n, (c, d, k) in ARRAYS.items() if group + "/" + d in f]
         if "/xdmf/radius" in f:
             names.append("radius")
         for n in names:
             centre = ARRAYS[n][0] if n in ARRAYS else "POINTS"
+            out["components"][n] = ARRAYS[n][2] if n in ARRAYS else 1
             out["point_arrays" if centre == "POINTS" else "cell_arrays"].append(n)
         for k in sorted({0, nframes // 2, nframes - 1}):
             ranges = {}
@@ -109,6 +111,14 @@ def check_reader(pv, name, xmf, exp, report):
             have = set(data.keys())
             report(set(names) <= have, "%s: t[%d] %s arrays %s (HDF5: %s)"
                    % (name, k, centre.lower(), sorted(have), sorted(names)))
+            # a rod run's point arrays: curvature, velocity (3 components:
+            # the lab velocity) and radius; its cells: tension (and twist)
+            report(len(have) == len(names), "%s: t[%d] %d %s arrays (HDF5: %d)"
+                   % (name, k, len(have), centre.lower(), len(names)))
+            for n in sorted(set(names) & have):
+                nc, want = data[n].GetNumberOfComponents(), exp["components"][n]
+                report(nc == want, "%s: t[%d] %s has %d components (HDF5: %d)"
+                       % (name, k, n, nc, want))
             for n in names:
                 if n not in have:
                     continue

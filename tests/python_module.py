@@ -230,6 +230,13 @@ if x is not None and t is not None and x.shape == (5, 21, 3) and t.shape == (5,)
     ok("run + read: a rod run's /series (5 frames, 21 nodes, last Fz = run's)")
 else:
     bad("rod run", "series %s" % {k: getattr(v, "shape", None) for k, v in ser.items()})
+# the per-frame Sp, curvature and lab velocity come through with their units
+got = {k: (getattr(ser.get(k), "shape", None), getattr(ser.get(k), "units", None))
+       for k in ("sp", "curvature", "velocity")}
+if got == {"sp": ((5,), "1"), "curvature": ((5, 21), "1/L"), "velocity": ((5, 21, 3), "L/s")}:
+    ok("read: /series/sp, curvature, velocity with their units")
+else:
+    bad("read: sp, curvature, velocity", repr(got))
 
 # bad input: the scene parser's one line, and nothing written
 why = cli("run", "scenes/default-linear.ini", "-o", os.path.join(TMP, "no.h5"), "--set",
