@@ -129,7 +129,7 @@ check(len(grids) == S, "one grid per state")
 check([float(g.find("Time").get("Value")) for g in grids] == list(range(S)), "Time = the state's index")
 geo = all(np.array_equal(f[g.find("Geometry/DataItem").text.split(":", 1)[1]][...], r[k]) for k, g in enumerate(grids))
 check(geo, "grid k's geometry is /states/r[k]")
-want = {"tension", "radius"} | ({"twist"} if twist else set())
+want = {"tension", "radius", "curvature", "velocity"} | ({"twist"} if twist else set())
 check(all({a.get("Name") for a in g.findall("Attribute")} == want for g in grids), "arrays %s" % sorted(want))
 print("RESULT %d" % len(fails))
 PY
@@ -158,10 +158,10 @@ for tw in "" "-twist"; do
   expect "run rod-experiment$tw to steady" 0 $BIN run scenes/rod-experiment$tw.ini -o "$TMPD/run$tw.h5" --set rod.segments=20
   nt=$([ -z "$tw" ] && echo --no-twist)
   expect "steady of the same rod$tw" 0 $BIN steady --psi 15 --slenderness 114.94252873563218 $nt --sp 79.6663776166:79.6663776166:1 --segments 20 -o "$TMPD/st$tw.h5"
-  $PY - "$TMPD/run$tw.h5" "$TMPD/st$tw.h5" <<'PY' && ok "tension$tw and twist as the run's /series" || bad "tension$tw as the run's" "differ"
+  $PY - "$TMPD/run$tw.h5" "$TMPD/st$tw.h5" <<'PY' && ok "tension$tw, curvature and twist as the run's /series" || bad "tension$tw as the run's" "differ"
 import sys, h5py, numpy as np
 r, s = h5py.File(sys.argv[1], "r"), h5py.File(sys.argv[2], "r")
-keys = ["tension"] + (["twist"] if "/series/twist" in r else [])
+keys = ["tension", "curvature"] + (["twist"] if "/series/twist" in r else [])
 for k in keys:
     a, b = r["/series/" + k][-1], s["/states/" + k][0]
     e = np.max(np.abs(a - b)) / np.max(np.abs(b))
