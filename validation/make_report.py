@@ -38,16 +38,21 @@ def main(argv=None):
     figdir = a.figdir or os.path.join(out_dir, "figures", "report")
     w = Whirl(a.whirl, a.cache, a.jobs)
     t0 = time.monotonic()
-    parts = []
+    parts, times = [], []
     for k in [int(s) for s in a.sections.split(",") if s.strip()]:
         mod = importlib.import_module("report." + SECTIONS[k])
         ts = time.monotonic()
+        c0, w0, n0 = w.rec_cpu, w.rec_wall, w.ran
         try:
             parts.append(mod.run(w, figdir))
         except FigureError as e:
             sys.stderr.write("make_report.py: section %d: %s\n" % (k, e))
             return 1
-        sys.stderr.write("report: section %d done in %.1f s\n" % (k, time.monotonic() - ts))
+        el = time.monotonic() - ts
+        times.append("%d: %.0f s (%d computed; the commands' recorded CPU %.0f s, wall %.0f s)"
+                     % (k, el, w.ran - n0, w.rec_cpu - c0, w.rec_wall - w0))
+        sys.stderr.write("report: section %d done in %.1f s; its commands' recorded CPU %.1f s, wall %.1f s\n"
+                         % (k, el, w.rec_cpu - c0, w.rec_wall - w0))
     head = ["# whirl: the studies, regenerated (`make report`)", "",
             "Every number below is printed by the `bin/whirl` command written beside it (or listed under its "
             "figure or table); `make report` reruns them (cached under build/report-cache/ by command line and "
@@ -55,7 +60,11 @@ def main(argv=None):
             "Normalisations as in [conventions.md](conventions.md): Fz L^2/kappa, Tz L/kappa, Txy L/kappa, "
             "delta = r(L)/L, Sp = omega eta_perp L^4/kappa.", "",
             "Binary SHA-256 `%s`; %s mode; %d whirl runs computed, %d reused from the cache; %.0f s."
-            % (w.hash[:16], "quick (REPORT_QUICK=1)" if QUICK else "full", w.ran, w.hits, time.monotonic() - t0), ""]
+            % (w.hash[:16], "quick (REPORT_QUICK=1)" if QUICK else "full", w.ran, w.hits, time.monotonic() - t0), "",
+            "Per section, the time this regeneration took and the CPU and wall time recorded when each of its "
+            "commands ran (CPU: user + system of the whirl process, which load on the machine does not inflate; "
+            "%d workers): %s; load average at the end %s." % (a.jobs, "; ".join(times),
+                                                            " ".join("%.2f" % x for x in os.getloadavg())), ""]
     os.makedirs(out_dir, exist_ok=True)
     with open(a.out, "w") as fh:
         fh.write("\n".join(head) + "\n" + "\n".join(parts))

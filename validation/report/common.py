@@ -13,6 +13,7 @@ import os
 import shlex
 import subprocess
 import sys
+import threading
 import time
 from concurrent.futures import ThreadPoolExecutor
 
@@ -40,12 +41,13 @@ QUICK = os.environ.get("REPORT_QUICK", "") not in ("", "0")
 
 
 class Result:
-    def __init__(self, args, rc, out, err, wall, cached):
+    def __init__(self, args, rc, out, err, wall, cached, exe=None):
         self.args, self.rc, self.out, self.err, self.wall, self.cached = args, rc, out, err, wall, cached
+        self.exe = exe
 
     @property
     def cmd(self):
-        return command(self.args)
+        return command(self.args, self.exe)
 
     def log(self):
         """The key=value lines whirl writes to stderr (steps, wall_time, max_drift, ...)."""
@@ -75,8 +77,70 @@ class Result:
             return {}
 
 
-def command(args):
+def command(args, exe=None):
+    """The command line as the report prints it: bin/whirl ARGS, or for
+    another program its arguments relative to the repository."""
+    if exe:
+        head = [os.path.relpath(e, ROOT) if os.path.isabs(e) and e.startswith(ROOT) else e for e in exe]
+        if head and head[0].endswith("python3"):
+            head = head[1:]
+        return " ".join(shlex.quote(a) for a in head + list(args))
     return "bin/whirl " + " ".join(shlex.quote(a) for a in args)
+
+
+def run_measured(argv, timeout):
+    """Run argv in ROOT; (exit status or "timeout", stdout, stderr, CPU seconds
+    of the child: user + system, from wait4, which load on the machine does
+    not inflate the way it does the wall time)."""
+    p = subprocess.Popen(argv, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    bufs = {}
+
+    def drain(name, f):
+        bufs[name] = f.read()
+    ts = [threading.Thread(target=drain, args=(n, f)) for n, f in (("out", p.stdout), ("err", p.stderr))]
+    for t in ts:
+        t.start()
+    timer = threading.Timer(timeout, p.kill)
+    timer.start()
+    _, status, ru = os.wait4(p.pid, 0)
+    timed_out = not timer.is_alive()
+    timer.cancel()
+    for t in ts:
+        t.join()
+    p.returncode = os.waitstatus_to_exitcode(status)
+    out = bufs.get("out", b"").decode(errors="replace")
+    err = bufs.get("err", b"").decode(errors="replace")
+    cpu = ru.ru_utime + ru.ru_stime
+    if timed_out and p.returncode < 0:
+        return "timeout", out, "not finished within %g s" % timeout, cpu
+    return p.returncode, out, err, cpu
+
+
+def file_hash(path):
+    with open(path, "rb") as fh:
+        return hashlib.sha256(fh.read()).hexdigest()
+
+
+def cost_guess(args):
+    """Relative cost of a whirl command line, for scheduling only (measured
+    ordering: runs and twist continuations to high Sp first, linear last)."""
+    a = list(args)
+    if not a:
+        return 0
+    n = 100
+    for i, x in enumerate(a):
+        if x == "--segments" and i + 1 < len(a):
+            n = int(float(a[i + 1]))
+        if x.startswith("rod.segments="):
+            n = int(float(x.split("=")[1]))
+    twist = ("rod.twist=true" in a) if a[0] == "run" else ("--no-twist" not in a)
+    if a[0] == "linear" or "--linear" in a:
+        return 0.05
+    if a[0] == "continue":
+        return (40.0 if twist else 2.0) * n / 100
+    if a[0] == "run":
+        return 5.0 * n / 50
+    return (5.0 if twist else 1.0) * n / 200
 
 
 def cmd(res):
@@ -94,6 +158,15 @@ class Whirl:
         self.jobs = jobs
         self.ran = 0
         self.hits = 0
+        self._walls = None
+        self._lock = threading.Lock()
+        self.rec_wall = 0.0   # the wall and CPU times recorded for every result served (computed or cached)
+        self.rec_cpu = 0.0
+
+    def account(self, wall, cpu):
+        with self._lock:
+            self.rec_wall += wall
+            self.rec_cpu += cpu
 
     def _key(self, args, timeout):
         h = hashlib.sha256()
@@ -105,41 +178,64 @@ class Whirl:
         """A path in the cache for an output file (named by its command's key)."""
         return os.path.join(self.cache, tag + ".h5")
 
-    def run(self, args, timeout=300):
+    def run(self, args, timeout=300, outputs=(), exe=None):
+        """One invocation, cached.  outputs: files the command writes (a cached
+        result whose outputs are gone is recomputed).  exe: another program
+        than whirl (a list, e.g. [python3, script, --lib, libwhirl.so]); its
+        key then includes the hash of exe's files too."""
         args = [str(a) for a in args]
-        key = self._key(args, timeout)
+        key = self._key((exe or []) + [file_hash(e) for e in (exe or []) if os.path.isfile(e)] + args, timeout)
         path = os.path.join(self.cache, key + ".json")
-        if os.path.isfile(path):
+        if os.path.isfile(path) and all(os.path.isfile(o) for o in outputs):
             try:
                 with open(path) as fh:
                     d = json.load(fh)
                 self.hits += 1
-                return Result(args, d["rc"], d["out"], d["err"], d["wall"], True)
+                self.account(d["wall"], d.get("cpu", d["wall"]))
+                return Result(args, d["rc"], d["out"], d["err"], d["wall"], True, exe)
             except (OSError, ValueError, KeyError):
                 pass
         t0 = time.monotonic()
-        try:
-            p = subprocess.run([self.exe] + args, cwd=ROOT, stdout=subprocess.PIPE,
-                               stderr=subprocess.PIPE, universal_newlines=True, timeout=timeout)
-            rc, out, err = p.returncode, p.stdout, p.stderr
-        except subprocess.TimeoutExpired as e:
-            rc = "timeout"
-            out = e.stdout.decode() if isinstance(e.stdout, bytes) else (e.stdout or "")
-            err = "timed out after %g s" % timeout
+        rc, out, err, cpu = run_measured((exe or [self.exe]) + args, timeout)
         wall = time.monotonic() - t0
         self.ran += 1
-        tmp = path + ".tmp%d" % os.getpid()
+        self.account(wall, cpu)
+        tmp = path + ".tmp%d.%d" % (os.getpid(), threading.get_ident())
         with open(tmp, "w") as fh:
-            json.dump({"args": args, "rc": rc, "out": out, "err": err, "wall": wall}, fh)
+            json.dump({"args": args, "rc": rc, "out": out, "err": err, "wall": wall, "cpu": cpu}, fh)
         os.replace(tmp, path)
-        sys.stderr.write("report: %6.2f s  %s%s\n" % (wall, command(args),
-                                                     "" if rc == 0 else "  (exit %s)" % rc))
-        return Result(args, rc, out, err, wall, False)
+        sys.stderr.write("report: %6.2f s (cpu %6.2f s)  %s%s\n" % (wall, cpu, command(args, exe),
+                                                                   "" if rc == 0 else "  (exit %s)" % rc))
+        return Result(args, rc, out, err, wall, False, exe)
 
     def map(self, arglists, timeout=300):
-        """Run many commands, self.jobs at a time; results in order."""
+        """Run many commands, self.jobs at a time; results in order.  The
+        costliest first (by the wall time of the same command line in an
+        earlier cache entry of any binary, else by the guess cost_guess), so
+        that two workers end together."""
+        arglists = [[str(a) for a in x] for x in arglists]
+        order = sorted(range(len(arglists)), key=lambda i: -self.cost(arglists[i]))
+        out = [None] * len(arglists)
         with ThreadPoolExecutor(max_workers=self.jobs) as ex:
-            return list(ex.map(lambda a: self.run(a, timeout), arglists))
+            futs = {i: ex.submit(self.run, arglists[i], timeout) for i in order}
+            for i, f in futs.items():
+                out[i] = f.result()
+        return out
+
+    def cost(self, args):
+        """A guess of a command's cost, for the order of the work."""
+        if self._walls is None:
+            self._walls = {}
+            for fn in os.listdir(self.cache):
+                if fn.endswith(".json"):
+                    try:
+                        with open(os.path.join(self.cache, fn)) as fh:
+                            d = json.load(fh)
+                        self._walls[tuple(d["args"])] = max(d["wall"], self._walls.get(tuple(d["args"]), 0))
+                    except (OSError, ValueError, KeyError, TypeError):
+                        pass
+        t = self._walls.get(tuple(args))
+        return t if t is not None else cost_guess(args)
 
 
 def sp_range(lo, hi, n):
@@ -233,3 +329,67 @@ def stability_segments(ax, x, y, stable, color, lw=1.6, label=None):
     plot_stability(ax, np.asarray(x), np.asarray(y), np.asarray(stable), color, lw)
     if label:
         ax.plot([], [], color=color, lw=lw, label=label)
+
+
+# The continuations of Tz(Sp) are the report's costliest commands (a twist
+# continuation to Sp = 1e5 at N = 100 takes 40-100 s on a loaded core);
+# sections 1, 2 and 7 share them through this one command line, and read the
+# folds from the same run's /states/fold (-o) instead of a second run with
+# --folds (which traces the same branch and prints only the folds).
+CONT_SP = "0.1:1e5"
+CONT_N = "100"
+
+
+def continuation(w, psi, ecc, model, spr=CONT_SP, n=CONT_N):
+    """The argument list of one continuation (model: linear, bend, twist) and
+    the h5 it writes (None for the linear model, whose --folds is cheap)."""
+    a = ["continue", "--psi", "%g" % psi, "--slenderness", SLENDER, "--eccentricity", "%g" % ecc, "--sp", spr]
+    if model == "linear":
+        return a + ["--linear"], None
+    a += ["--segments", str(n)] + (["--no-twist"] if model == "bend" else [])
+    key = hashlib.sha256((w.hash + json.dumps(a)).encode()).hexdigest()[:20]
+    h5 = w.h5path("cont-" + key)
+    rel_h5 = os.path.relpath(h5, ROOT) if os.path.abspath(h5).startswith(ROOT + os.sep) else h5
+    return a + ["-o", rel_h5], os.path.join(ROOT, rel_h5) if not os.path.isabs(rel_h5) else rel_h5
+
+
+def continuations(w, keys, timeout=600, spr=CONT_SP, n=CONT_N):
+    """Run the continuations keys = [(psi, ecc, model)], 2 at a time, costliest
+    first; returns {key: (Result, table or {}, folds table or None, the
+    Result the folds come from)}.  The
+    folds of the linear model come from `--folds` (cheap), the rod's from the
+    run's /states/fold."""
+    jobs = {}
+    for k in keys:
+        a, h5 = continuation(w, *k, spr=spr, n=n)
+        jobs[k] = (a, h5)
+        if h5 is None:
+            jobs[k + ("folds",)] = (a + ["--folds"], None)
+    names = list(jobs)
+    order = sorted(range(len(names)), key=lambda i: -w.cost(jobs[names[i]][0]))
+    res = {}
+    with ThreadPoolExecutor(max_workers=w.jobs) as ex:
+        futs = {names[i]: ex.submit(w.run, jobs[names[i]][0], timeout,
+                                    (jobs[names[i]][1],) if jobs[names[i]][1] else ())
+                for i in order}
+        for k, f in futs.items():
+            res[k] = f.result()
+    out = {}
+    for k in keys:
+        r = res[k]
+        d = r.rows()
+        folds, rf = None, r
+        if jobs[k][1] is None:
+            f = rf = res[k + ("folds",)]
+            folds = f.rows() if f.rc == 0 else None
+        elif d and os.path.isfile(jobs[k][1]):
+            import h5py
+            try:
+                with h5py.File(jobs[k][1], "r") as fh:
+                    flag = np.asarray(fh["states/fold"][...]).ravel() > 0.5
+                if len(flag) == len(d["Sp"]):
+                    folds = {c: np.asarray(v)[flag] for c, v in d.items()}
+            except (OSError, KeyError):
+                folds = None
+        out[k] = (r, d, folds, rf)
+    return out

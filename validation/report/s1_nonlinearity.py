@@ -6,7 +6,8 @@ import math
 
 import numpy as np
 
-from .common import (QUICK, SLENDER, ECC_2MM, ZETA, Section, sp_range, g, rel, plt, local_slopes, cmd)
+from .common import (QUICK, SLENDER, ECC_2MM, ZETA, Section, sp_range, g, rel, plt, local_slopes, cmd,
+                     continuations)
 
 Q = ("Fz", "Tz", "Txy", "delta", "dtheta")
 PSI = (5, 30, 60) if QUICK else (1, 5, 10, 15, 30, 45, 60, 75, 80)
@@ -133,47 +134,59 @@ def folds(sec, w):
     rows, cmds = [], []
     psis = (15, 45) if QUICK else (5, 15, 30, 45, 60)
     eccs = (0.0, ECC_2MM)
-    jobs = []
-    for psi in psis:
-        for ecc in eccs:
-            b = base(psi, ecc)
-            jobs += [["linear"] + b + ["--sp", "0.1:1e5:400", "--folds"],
-                     ["continue"] + b + ["--segments", "100", "--no-twist", "--sp", "0.1:1e5", "--folds"],
-                     ["continue"] + b + ["--segments", "100", "--sp", "0.1:1e5", "--folds"]]
-    rs = w.map(jobs)
-    it = iter(rs)
+    keys = [(psi, ecc, m) for psi in psis for ecc in eccs for m in ("linear", "bend", "twist")]
+    res = continuations(w, keys)
     for psi in psis:
         for ecc in eccs:
             cells = []
-            for r in (next(it), next(it), next(it)):
-                cmds.append(r)
-                if r.rc != 0:
+            for m in ("linear", "bend", "twist"):
+                r, _, f, rf = res[(psi, ecc, m)]
+                cmds.append(rf)
+                if f is None:
                     cells.append("fails: " + r.message()[:80])
                     continue
-                t = r.tsv()
-                cells.append(", ".join(g(x, 3) for x in t["Sp"]) or "none")
+                cells.append(", ".join(g(x, 3) for x in f["Sp"]) or "none")
+                if r.rc != 0:
+                    cells[-1] += " (stopped: %s)" % r.message()[:80]
             rows.append(["%g" % psi, "%g" % ecc] + cells)
     sec.table(["psi", "delta_o/L", "linear folds (Sp)", "rod, no twist", "rod, twist"], rows)
+    sec.p("The rod's folds are the rows flagged in /states/fold of the continuation's -o file (the same "
+          "continuation section 2 draws; `--folds` would trace the same branch again and print only these); "
+          "the linear model's from `--folds`.")
     sec.commands(cmds, "commands of the fold table")
 
 
 def cusp(sec, w):
-    """E_c: linear --cusp against bisection of the rod's fold count."""
+    """E_c: linear --cusp against bisection of the rod's fold count.  The
+    bisections of the three psi run side by side (one round = one command per
+    psi, w.map spreads them over the workers), each continuation over
+    Sp = 1 ... 1e3 only: the two folds that merge lie at Sp 13 ... 81 for every
+    psi and eccentricity here (the fold table above), and the branch beyond
+    1e3 costs more than the rest without holding a fold of the bending rod."""
     rows, cmds = [], []
     psis = (15,) if QUICK else (15, 30, 45)
-    for psi in psis:
-        lc = w.run(["linear", "--cusp", "--psi", "%g" % psi, "--slenderness", SLENDER])
-        cmds.append(lc)
-        ec = lc.tsv()["E_c"][0]
-        lo, hi = 0.0, 4 * ec
-        steps = 4 if QUICK else 9
-        for _ in range(steps):
-            mid = 0.5 * (lo + hi)
-            r = w.run(["continue"] + base(psi, mid) + ["--segments", "100", "--no-twist", "--sp", "0.1:1e5", "--folds"])
-            cmds.append(r)
+    steps = 4 if QUICK else 9
+    lcs = w.map([["linear", "--cusp", "--psi", "%g" % psi, "--slenderness", SLENDER] for psi in psis])
+    cmds += lcs
+    ec = [lc.tsv()["E_c"][0] for lc in lcs]
+    lo = [0.0] * len(psis)
+    hi = [2 * e for e in ec]      # the rod's E_c was 0.6 ... 0.95 of the linear one at psi 15 ... 45
+    # the bracket's upper end must have no fold (else the bisection would be meaningless)
+    top = w.map([["continue"] + base(psi, h) + ["--segments", "100", "--no-twist", "--sp", "1:1e3", "--folds"]
+                 for psi, h in zip(psis, hi)])
+    cmds += top
+    ok = [r.rc == 0 and len(r.tsv()["Sp"]) == 0 for r in top]
+    for _ in range(steps):
+        mids = [0.5 * (l + h) for l, h in zip(lo, hi)]
+        rs = w.map([["continue"] + base(psi, m) + ["--segments", "100", "--no-twist", "--sp", "1:1e3", "--folds"]
+                    for psi, m in zip(psis, mids)])
+        cmds += rs
+        for i, r in enumerate(rs):
             nf = len(r.tsv()["Sp"]) if r.rc == 0 else 0
-            lo, hi = (mid, hi) if nf >= 2 else (lo, mid)
-        rows.append(["%g" % psi, g(ec, 4), "%s ... %s" % (g(lo, 4), g(hi, 4)), g(0.5 * (lo + hi) / ec, 3)])
+            lo[i], hi[i] = (mids[i], hi[i]) if nf >= 2 else (lo[i], mids[i])
+    for i, psi in enumerate(psis):
+        rows.append(["%g" % psi, g(ec[i], 4), "%s ... %s" % (g(lo[i], 4), g(hi[i], 4)) if ok[i] else
+                     "bracket failed: folds at 2 E_c", g(0.5 * (lo[i] + hi[i]) / ec[i], 3)])
     sec.table(["psi", "linear E_c (whirl linear --cusp)", "rod, no twist, bisection (2 folds below, none above)",
                "rod / linear"], rows)
     sec.commands(cmds, "commands of the cusp bisection")

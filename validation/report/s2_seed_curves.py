@@ -4,29 +4,23 @@ unstable dashed (whirl continue prints the stability under torque control)."""
 
 import numpy as np
 
-from .common import QUICK, SLENDER, ECC_2MM, Section, g, plt, logaxes, stability_segments
+from .common import QUICK, SLENDER, ECC_2MM, Section, g, plt, logaxes, stability_segments, continuations, CONT_N
 
 PSI = (15, 45) if QUICK else (15, 30, 45, 60)
 ECCS = (0.0, 0.04, 0.2, 0.8)         # delta_o = 0, 2, 10, 40 mm over L = 50 mm
 SPR = "0.1:1e4" if QUICK else "0.1:1e5"
-N = "50" if QUICK else "100"
+N = "50" if QUICK else CONT_N
 MODELS = {"linear": ("0.2", 0.9), "bend": ("C0", 2.0), "twist": ("C3", 1.5)}
-
-
-def args(psi, ecc, model):
-    a = ["continue", "--psi", "%g" % psi, "--slenderness", SLENDER, "--eccentricity", "%g" % ecc, "--sp", SPR]
-    if model == "linear":
-        return a + ["--linear"]
-    return a + ["--segments", N] + (["--no-twist"] if model == "bend" else [])
 
 
 def run(w, figdir):
     sec = Section("2. The seed's curves with the rod", figdir)
     keys = [(p, e, m) for p in PSI for e in ECCS for m in MODELS if m != "twist" or e in (0.0, ECC_2MM)]
-    res = dict(zip(keys, w.map([args(*k) for k in keys])))
+    cont = continuations(w, keys, spr=SPR, n=N)
+    res = {k: v[0] for k, v in cont.items()}
     data, fails = {}, []
     for k, r in res.items():
-        d = r.rows()
+        d = cont[k][1]
         if r.rc != 0:
             fails.append([str(k[0]), str(k[1]), k[2], "exit %s: %s" % (r.rc, r.message()[:120]),
                           g(d["Sp"][-1], 4) if d else "none", "`%s`" % r.cmd])
@@ -81,3 +75,4 @@ def run(w, figdir):
     else:
         sec.p("Every continuation reached the end of its range.")
     return sec.text()
+

@@ -33,7 +33,7 @@ def refused(r):
     if r.rc == 1:
         return "diagnosed: " + r.message()
     if r.rc == "timeout":
-        return "HANG: " + r.message()
+        return "%s (no verdict)" % r.message()
     if r.rc != 0:
         return "CRASH (exit %s): %s" % (r.rc, r.message())
     return None
@@ -63,12 +63,12 @@ def cases():
                 return refused(r)
             f = w.run(args_fine, timeout=600)
             if f.rc != 0:
-                return "no reference: %s" % (refused(f) or "")
+                return "unverified: the reference `%s` did not give one (%s)" % (f.cmd, refused(f))
             return within(last(r, q), last(f, q), "the finer `%s`" % f.cmd, tol)
         return v
 
     def refusal(_w, r):
-        return refused(r) or "ACCEPTED (expected a refusal): Fz %s" % g(last(r, "Fz"))
+        return refused(r) or "WRONG: accepted (expected a refusal): Fz %s" % g(last(r, "Fz"))
 
     st = ["steady", "--no-twist"] + S
     out.append(("Sp 1e-4", st + ["--psi", "15", "--sp", "1e-4:1e-4:1"], rigid_tz(1e-4, 15)))
@@ -114,11 +114,19 @@ def cases():
             return refused(r)
         d = r.tsv()
         ch = [float(d["Sp"][i]) for i in range(1, len(d["Sp"])) if d["stable"][i] != d["stable"][i - 1]]
-        return "stability changes at Sp %s; Sp_c = 8.9/zeta = %s (Wolgemuth et al., speed control; this is " \
-               "torque control)" % (", ".join(g(x, 4) for x in ch) or "none", g(8.9 / ZETA, 4))
+        if not ch:
+            return "WRONG: the stability never changes over Sp = 1e3 ... 2e5 (Sp_c = 8.9/zeta = %s)" % g(8.9 / ZETA, 4)
+        # tolerance 2 %: 8.9 is given to two digits (+-0.6 %), N = 60 moves the onset by ~0.5 % (section 5's
+        # N = 40 / 80 eigenvalues), psi = 1 deg and torque instead of rate control by O(psi^2) ~ 3e-4
+        return within(ch[0], 8.9 / ZETA, "Wolgemuth et al.'s Sp_c = 8.9/zeta (first change of the torque-control "
+                      "stability; all changes at %s)" % ", ".join(g(x, 4) for x in ch), 0.02)
     out.append(("twist past twirling-whirling, psi 1", ["continue", "--psi", "1", "--segments", "60"] + S +
                 ["--sp", "1e3:2e5"], twist_threshold))
-    out.append(("delta_o 1.5 L", ["steady", "--no-twist", "--eccentricity", "1.5", "--sp", "1:10:3"], refusal))
+    # delta_o > L is a legal anchor (the filament sweeps a ring outside its own length): at small Sp the rod
+    # is the linear model's; tolerance 2e-3: the rod's geometric correction at Sp = 0.1 (6e-4 measured) and
+    # the N = 100 discretisation (1e-4)
+    out.append(("delta_o 1.5 L", ["steady", "--no-twist", "--eccentricity", "1.5", "--psi", "1", "--sp", "0.01:0.1:3"],
+                linear_limit(["linear", "--eccentricity", "1.5", "--psi", "1", "--sp", "0.01:0.1:3"], "Fz", 2e-3)))
     for r_ in (0.01, 100):
         out.append(("drag ratio %g" % r_, ["steady", "--no-twist", "--psi", "1", "--drag-ratio", "%g" % r_,
                                             "--sp", "0.1:1e3:9", "--segments", "200"],

@@ -1,6 +1,10 @@
 """Section 7: the seed's testable claims, with whirl's verdict (linear and rod)."""
 
-from .common import SLENDER, ECC_2MM, Section, g, slope
+import math
+
+import numpy as np
+
+from .common import SLENDER, ECC_2MM, Section, g, slope, continuations
 
 S = ["--slenderness", SLENDER]
 
@@ -29,29 +33,71 @@ def run(w, figdir):
     slope_claim("dtheta ~ Sp^1/4 at high Sp", "dtheta", 3e4, 1e5, 0.25, 0.05)
     slope_claim("Fz ~ Sp^3/4 at high Sp with eccentricity (delta_o = 40 mm)", "Fz", 3e4, 1e5, 0.75, 0.05,
                 ("--eccentricity", "0.8"))
-    for model, a in (("linear", ["continue", "--linear"]), ("rod", ["continue", "--no-twist", "--segments", "100"])):
-        r = w.run(a + ["--psi", "15"] + S + ["--eccentricity", "0", "--sp", "0.1:1e4", "--folds"])
-        d = r.tsv() if r.rc == 0 else {"Sp": []}
+    # delta = sin psi - O(Sp^2) as Sp -> 0: delta(Sp -> 0) against sin psi (the rigid tilted rod), and the
+    # exponent of delta(1e-3) - delta(Sp) over Sp = 3e-3 ... 1e-1 (tolerance 0.05 in the exponent, as above)
+    for model, a in (("linear", ["linear"]), ("rod", ["steady", "--no-twist", "--segments", "200"])):
+        r = w.run(a + ["--psi", "15"] + S + ["--sp", "1e-3:1e-1:5"])
+        if r.rc != 0:
+            rows.append(["delta = sin psi - O(Sp^2) at small Sp (psi 15)", model, "failed: " + r.message()[:100],
+                         "`%s`" % r.cmd])
+            continue
+        d = r.tsv()
+        s15 = math.sin(math.radians(15))
+        lim = d["delta"][0]                       # Sp = 1e-3: delta(0) to ~1e-9 (the Sp^2 term)
+        e = slope(d["Sp"][1:], np.abs(lim - d["delta"][1:]), 4)   # the exponent of delta(0) - delta(Sp)
+        falls = bool(np.all(np.diff(d["delta"]) < 0))
+        const_ok = abs(lim / s15 - 1) < 1e-6      # a rigid tilted rod: delta = sin psi exactly
+        verdict = "%s: delta(Sp = 1e-3) = %s, sin psi = %s (rel. diff. %s%s); delta %s, by ~Sp^%s" % (
+            "holds" if const_ok and falls and abs(e - 2) <= 0.05 else
+            ("the O(Sp^2) holds, the constant does not" if falls and abs(e - 2) <= 0.05 else "refuted"),
+            g(lim, 9), g(s15, 9), g(abs(lim / s15 - 1), 2),
+            "" if const_ok else "; the linear model's delta(0) is psi = %s rad" % g(math.radians(15), 9)
+            if model == "linear" else "", "falls" if falls else "does not fall monotonically", g(e, 3))
+        rows.append(["delta = sin psi - O(Sp^2) at small Sp (psi 15)", model, verdict, "`%s`" % r.cmd])
+    keys = [(15, e, m) for e in (0.0, 0.2, 0.8, ECC_2MM) for m in ("linear", "bend")]
+    cont = continuations(w, keys)
+    for model, m in (("linear", "linear"), ("rod", "bend")):
+        r, _, f, rf = cont[(15, 0.0, m)]
         rows.append(["onset of the unstable branch at Sp ~ 20 (delta_o = 0)", model,
-                     "first fold at Sp %s" % (g(d["Sp"][0], 4) if len(d["Sp"]) else "none"), "`%s`" % r.cmd])
+                     "first fold at Sp %s" % (g(f["Sp"][0], 4) if f is not None and len(f["Sp"]) else "none"),
+                     "`%s`" % rf.cmd])
         for e, name in ((0.2, "10 mm"), (0.8, "40 mm")):
-            r = w.run(a + ["--psi", "15"] + S + ["--eccentricity", "%g" % e, "--sp", "0.1:1e4", "--folds"])
-            d = r.tsv() if r.rc == 0 else {"Sp": []}
+            r, _, f, rf = cont[(15, e, m)]
+            if f is None:
+                rows.append(["high eccentricity kills the unstable branch (delta_o = %s)" % name, model,
+                             "failed: " + r.message()[:100], "`%s`" % rf.cmd])
+                continue
             rows.append(["high eccentricity kills the unstable branch (delta_o = %s)" % name, model,
-                         ("holds: no fold" if len(d["Sp"]) == 0 else "refuted: folds at %s" %
-                          ", ".join(g(x, 3) for x in d["Sp"])), "`%s`" % r.cmd])
-    from figures.common import jumps
-    for model, a in (("linear", ["continue", "--linear"]), ("rod", ["continue", "--no-twist", "--segments", "100"])):
-        base = a + ["--psi", "15"] + S + ["--eccentricity", "%g" % ECC_2MM, "--sp", "0.1:1e4"]
-        c, f = w.run(base), w.run(base + ["--folds"])
-        j = jumps(c.tsv(), f.tsv()) if c.rc == 0 and f.rc == 0 else None
+                         ("holds: no fold" if len(f["Sp"]) == 0 else "refuted: folds at %s" %
+                          ", ".join(g(x, 3) for x in f["Sp"])), "`%s`" % rf.cmd])
+    from figures.common import jumps, branches
+    for model, m in (("linear", "linear"), ("rod", "bend")):
+        c, d, f, rf = cont[(15, ECC_2MM, m)]
+        both = "`%s`" % c.cmd if rf is c else "`%s`, `%s`" % (c.cmd, rf.cmd)
+        j = jumps(d, f) if d and f is not None else None
         if j:
             up, down = j["Fz_to_up"] / j["Fz_from_up"], j["Fz_from_down"] / j["Fz_to_down"]
             rows.append(["Fz jumps x2 up, ~x10 down at the folds (delta_o = 2 mm)", model,
-                         "up x%s, down x%s" % (g(up, 3), g(down, 3)), "`%s`, `%s`" % (c.cmd, f.cmd)])
+                         "up x%s, down x%s" % (g(up, 3), g(down, 3)), both])
         else:
-            rows.append(["Fz jumps at the folds (delta_o = 2 mm)", model, "no jump (fewer than two folds)",
-                         "`%s`" % f.cmd])
+            rows.append(["Fz jumps at the folds (delta_o = 2 mm)", model, "no jump (fewer than two folds)", both])
+        dj = fold_jumps(d, f, branches) if d and f is not None else None
+        if dj is None:
+            for claim in ("delta falls by more than 75 % at the fold (delta_o = 2 mm)",
+                          "the wrapping angle jumps by ~70 deg at the fold (delta_o = 2 mm)"):
+                rows.append([claim, model, "no fold jump (fewer than two folds)", both])
+            continue
+        fall = 1 - dj["delta_to"] / dj["delta_from"]
+        rows.append(["delta falls by more than 75 % at the fold (delta_o = 2 mm)", model,
+                     "%s: at the upper fold (Tz = %s) delta %s -> %s, a fall of %s %% (back at the lower fold: "
+                     "x%s)" % ("holds" if fall > 0.75 else "refuted", g(dj["Tz_up"], 4), g(dj["delta_from"], 3),
+                               g(dj["delta_to"], 3), g(100 * fall, 3), g(dj["delta_back"], 3)), both])
+        jump = math.degrees(abs(dj["dtheta_to"] - dj["dtheta_from"]))
+        # ~70 deg: the seed reads it off its fig. 6; a jump within 60 ... 80 deg counts as ~70
+        rows.append(["the wrapping angle jumps by ~70 deg at the fold (delta_o = 2 mm)", model,
+                     "%s: at the upper fold |dtheta| %s -> %s deg, a jump of %s deg" % (
+                         "holds" if 60 <= jump <= 80 else "refuted", g(math.degrees(abs(dj["dtheta_from"])), 3),
+                         g(math.degrees(abs(dj["dtheta_to"])), 3), g(jump, 3)), both])
     r = w.run(["steady", "--actuation", "A", "--no-twist"] + S + ["--sp", "10", "--txy", "0.1:10:12"])
     if r.rc == 0:
         d = r.tsv()
@@ -64,6 +110,26 @@ def run(w, figdir):
                          ", ".join(g(t, 2) for t, s in zip(d["Txy"], d["stable"]) if s == 1) or "none"),
                      "`%s`" % r.cmd])
     sec.table(["claim", "model", "whirl's verdict", "command"], rows)
-    sec.p("Not yet in the table: delta = sin psi - O(Sp^2) and the fall of delta / jump of dtheta at the fold "
-          "(section 2's fig. 6 panels show them).")
+    sec.p("The jumps at the folds are those of actuation B under torque control: at the upper fold (the local "
+          "maximum of Tz) the state leaves the low-speed branch for the high-speed branch at the same Tz; the values "
+          "on the far branch are interpolated in log Tz between the continuation's points. The rod rows use the "
+          "rod without twist (N = 100), the same continuations section 2 draws.")
     return sec.text()
+
+
+def fold_jumps(d, f, branches):
+    """delta and dtheta across the jump at the upper fold (first fold row: the
+    local maximum of Tz) onto the high-speed branch at the same Tz, and the
+    ratio of delta across the jump back at the lower fold.  None without two
+    folds or when the far branch does not reach that Tz."""
+    if len(f["Sp"]) < 2:
+        return None
+    lo, _, hi = branches(d, f, ("Sp", "Tz", "delta", "dtheta"))
+    t1, t2 = f["Tz"][0], f["Tz"][1]
+    if not (hi["Tz"][0] <= t1 <= hi["Tz"][-1] and lo["Tz"][0] <= t2 <= lo["Tz"][-1]):
+        return None
+    # linear in log Tz (dtheta changes sign nowhere near a fold, but may be negative)
+    at = lambda t, b, q: float(np.interp(np.log(t), np.log(b["Tz"]), b[q]))  # noqa: E731
+    return {"Tz_up": t1, "delta_from": f["delta"][0], "delta_to": at(t1, hi, "delta"),
+            "dtheta_from": f["dtheta"][0], "dtheta_to": at(t1, hi, "dtheta"),
+            "delta_back": at(t2, lo, "delta") / f["delta"][1]}
