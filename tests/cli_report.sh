@@ -20,4 +20,18 @@ REPORT_QUICK=1 expect "report section 3 (quick)" 0 /usr/bin/python3 validation/m
 if [ -s "$TMPD/r/figures/report/s3_work_precision.png" ] && head -c 8 "$TMPD/r/figures/report/s3_work_precision.png" | grep -q PNG; then
   ok "PNG written"; else bad "PNG written" "no s3_work_precision.png"; fi
 grep_err_md "figure linked" "figures/report/s3_work_precision.png"
+grep_err_md "per-section CPU time in the header" "3: [0-9]* s ([0-9]* computed; the commands' recorded CPU"
+# section 5's eigenvalue script (libwhirl through ctypes): the straight twirling rod at psi = 0, N = 20,
+# stable at 0.97 and unstable at 1.03 of Wolgemuth, Powers & Goldstein's Sp_c = 8.9/zeta (PRL 84, 1623,
+# 2000; zeta = (a/L)^2 (ln(L/a) + 1/2) = 3.96951e-4 at L/a = 114.9425, Sp_c = 22420.9); +-3 %: their 8.9
+# is two digits (+-0.6 %) and N = 20 moves the onset by 0.6 % (section 5, N = 20 against 80)
+expect "onset_eigen.py runs" 0 /usr/bin/python3 validation/report/onset_eigen.py --lib lib/libwhirl.so --psi 0 \
+  --slenderness 114.9425 --segments 20 --sp 21748.3,23093.5
+if awk 'NR == 2 && $4 == 1 && $2 < 0 {a = 1} NR == 3 && $4 == 0 && $2 > 0 {b = 1} END {exit !(a && b)}' "$OUT"; then
+  ok "twirling stable at 0.97 Sp_c, whirling at 1.03 Sp_c"; else bad "onset bracket" "$(cat "$OUT")"; fi
+# its frequency in the lab frame, Sp - |Im lambda|, is the slow precession (section 5 measures ~23 per tau by a run
+# at N = 20 too); the twirl's own rate Sp would be ~2e4: the column is |Im lambda| in the turning frame
+if awk 'NR == 2 {f = $1 - $3} END {exit !(f > 5 && f < 60)}' "$OUT"; then ok "lab frequency of the onset mode O(10) per tau"
+  else bad "lab frequency" "$(cat "$OUT")"; fi
+expect "onset_eigen.py: a bad library is an error" 1 /usr/bin/python3 validation/report/onset_eigen.py --lib "$TMPD/none.so" --sp 1
 finish

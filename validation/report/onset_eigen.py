@@ -34,7 +34,11 @@ def main(argv=None):
     ap.add_argument("--no-twist", action="store_true")
     ap.add_argument("--sp", required=True)
     a = ap.parse_args(argv)
-    lib = ctypes.CDLL(a.lib)
+    try:
+        lib = ctypes.CDLL(a.lib)
+    except OSError as e:
+        sys.stderr.write("onset_eigen.py: cannot load %s: %s\n" % (a.lib, e))
+        return 1
     vp, dp = ctypes.c_void_p, ctypes.POINTER(ctypes.c_double)
     lib.whirl_drag_ratio_slender.restype = ctypes.c_double
     lib.whirl_drag_ratio_slender.argtypes = [ctypes.c_double]
