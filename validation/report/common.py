@@ -338,12 +338,24 @@ def stability_segments(ax, x, y, stable, color, lw=1.6, label=None):
 # --folds (which traces the same branch and prints only the folds).
 CONT_SP = "0.1:1e5"
 CONT_N = "100"
+# At a large eccentricity the continuation's step control crawls above Sp = 1e4: at psi 15, delta_o/L = 0.2
+# (10 mm), N = 100, 2515 of its 2735 points and most of its 5701 Newton iterations lie in 1e4 ... 1e5 (cache
+# JSON of `whirl continue ... --eccentricity 0.2 --sp 0.1:1e5 --no-twist`).  These branches have no fold
+# (section 7), so there the continuation stops at CONT_SP_ECC and a steady sweep (whirl steady, the same N)
+# carries the curve on to 1e5 -- without a stability verdict, drawn dotted.
+CONT_SP_ECC = "0.1:1e4"
+ECC_SLOW = 0.2
+
+
+def cont_range(ecc, model, spr=CONT_SP):
+    return CONT_SP_ECC if model == "bend" and ecc >= ECC_SLOW and spr == CONT_SP else spr
 
 
 def continuation(w, psi, ecc, model, spr=CONT_SP, n=CONT_N):
     """The argument list of one continuation (model: linear, bend, twist) and
     the h5 it writes (None for the linear model, whose --folds is cheap)."""
-    a = ["continue", "--psi", "%g" % psi, "--slenderness", SLENDER, "--eccentricity", "%g" % ecc, "--sp", spr]
+    a = ["continue", "--psi", "%g" % psi, "--slenderness", SLENDER, "--eccentricity", "%g" % ecc,
+         "--sp", cont_range(ecc, model, spr)]
     if model == "linear":
         return a + ["--linear"], None
     a += ["--segments", str(n)] + (["--no-twist"] if model == "bend" else [])

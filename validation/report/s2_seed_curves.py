@@ -4,7 +4,8 @@ unstable dashed (whirl continue prints the stability under torque control)."""
 
 import numpy as np
 
-from .common import QUICK, SLENDER, ECC_2MM, Section, g, plt, logaxes, stability_segments, continuations, CONT_N
+from .common import (QUICK, SLENDER, ECC_2MM, Section, g, plt, logaxes, stability_segments, continuations, CONT_N,
+                     cont_range)
 
 PSI = (15, 45) if QUICK else (15, 30, 45, 60)
 ECCS = (0.0, 0.04, 0.2, 0.8)         # delta_o = 0, 2, 10, 40 mm over L = 50 mm
@@ -17,6 +18,12 @@ def run(w, figdir):
     sec = Section("2. The seed's curves with the rod", figdir)
     keys = [(p, e, m) for p in PSI for e in ECCS for m in MODELS if m != "twist" or e in (0.0, ECC_2MM)]
     cont = continuations(w, keys, spr=SPR, n=N)
+    # the large eccentricities' continuations stop at 1e4 (common.CONT_SP_ECC); a steady sweep on to 1e5
+    ext_keys = [k for k in keys if cont_range(k[1], k[2], SPR) != SPR]
+    lo_end = {k: cont_range(k[1], k[2], SPR).split(":")[1] for k in ext_keys}
+    ext = dict(zip(ext_keys, w.map([["steady", "--psi", "%g" % k[0], "--slenderness", SLENDER, "--eccentricity",
+                                     "%g" % k[1], "--segments", N, "--no-twist", "--sp",
+                                     "%s:%s:9" % (lo_end[k], SPR.split(":")[1])] for k in ext_keys])))
     res = {k: v[0] for k, v in cont.items()}
     data, fails = {}, []
     for k, r in res.items():
@@ -28,7 +35,12 @@ def run(w, figdir):
             data[k] = d
     sec.p("whirl continue (pseudo-arclength, the stability column under a constant axial torque) for the rod "
           "without twist (blue), with twist (red, delta_o = 0 and 2 mm) and the linear model (`--linear`, grey), "
-          "L/a = %s, N = %s, Sp = %s. Solid: stable, dashed: unstable." % (SLENDER, N, SPR))
+          "L/a = %s, N = %s, Sp = %s. Solid: stable, dashed: unstable.%s" % (
+              SLENDER, N, SPR, "" if not ext_keys else
+              " delta_o = 10 and 40 mm: the continuation to Sp = %s, then dotted a steady sweep (`whirl steady`, "
+              "no stability verdict) to %s: above 1e4 the continuation's step control takes ~2500 steps there "
+              "(measured at psi 15, 10 mm: 2515 of 2735 points), and these branches have no fold." % (
+                  lo_end[ext_keys[0]], SPR.split(":")[1])))
     cols = len(PSI)
 
     def panel_set(name, title, xk, yk, eccs, logx=True, logy=True, absy=False):
@@ -49,6 +61,11 @@ def run(w, figdir):
                         continue
                     stability_segments(ax, d[xk], y, d["stable"], c, lw)
                     cmds.append(res[(psi, e, m)])
+                    x = ext.get((psi, e, m))
+                    if x is not None and x.rows():
+                        xd = x.rows()
+                        ax.plot(xd[xk], np.abs(xd[yk]) if absy else xd[yk], ":", color=c, lw=lw)
+                        cmds.append(x)
             logaxes(ax, logx, logy)
             ax.set_title(r"$\psi = %g^\circ$" % psi)
             ax.set_xlabel(xk)

@@ -113,7 +113,8 @@ def run(w, figdir):
     sec.p("The jumps at the folds are those of actuation B under torque control: at the upper fold (the local "
           "maximum of Tz) the state leaves the low-speed branch for the high-speed branch at the same Tz; the values "
           "on the far branch are interpolated in log Tz between the continuation's points. The rod rows use the "
-          "rod without twist (N = 100), the same continuations section 2 draws.")
+          "rod without twist (N = 100), the same continuations section 2 draws; every row is at psi = 15 deg, the "
+          "seed's experiment (scenes/rod-experiment.ini).")
     return sec.text()
 
 
