@@ -41,9 +41,10 @@ QUICK = os.environ.get("REPORT_QUICK", "") not in ("", "0")
 
 
 class Result:
-    def __init__(self, args, rc, out, err, wall, cached, exe=None):
+    def __init__(self, args, rc, out, err, wall, cached, exe=None, cpu=None):
         self.args, self.rc, self.out, self.err, self.wall, self.cached = args, rc, out, err, wall, cached
         self.exe = exe
+        self.cpu = wall if cpu is None else cpu   # user + system of the process (older cache entries: wall)
 
     @property
     def cmd(self):
@@ -192,7 +193,7 @@ class Whirl:
                     d = json.load(fh)
                 self.hits += 1
                 self.account(d["wall"], d.get("cpu", d["wall"]))
-                return Result(args, d["rc"], d["out"], d["err"], d["wall"], True, exe)
+                return Result(args, d["rc"], d["out"], d["err"], d["wall"], True, exe, d.get("cpu"))
             except (OSError, ValueError, KeyError):
                 pass
         t0 = time.monotonic()
@@ -206,7 +207,7 @@ class Whirl:
         os.replace(tmp, path)
         sys.stderr.write("report: %6.2f s (cpu %6.2f s)  %s%s\n" % (wall, cpu, command(args, exe),
                                                                    "" if rc == 0 else "  (exit %s)" % rc))
-        return Result(args, rc, out, err, wall, False, exe)
+        return Result(args, rc, out, err, wall, False, exe, cpu)
 
     def map(self, arglists, timeout=300):
         """Run many commands, self.jobs at a time; results in order.  The

@@ -48,7 +48,9 @@ def run(w, figdir):
           "`--set` overrides of the rate (drive.rpm = Sp / %s), rod.segments, numerics.rtol and "
           "numerics.steady_tol = min(1e-6, rtol/100). Error: the larger relative error of Fz and Tz against the "
           "reference, the Richardson extrapolation (4 f_2N - f_N)/3 of the two finest steady states that "
-          "converged. Wall time: whirl's own (stderr wall_time for runs; the process time for steady states)."
+          "converged. Time: the CPU time (user + system) of the whirl process, steady state or run alike -- on an "
+          "idle core the wall time; on the shared machine the report runs on, the wall time is several times "
+          "larger and varies with the load, the CPU time does not."
           % (SLENDER, ", ".join(map(str, SPS)), g(SP_PER_RPM, 6)))
     fig, axs = plt.subplots(len(SPS), 2, figsize=(12, 4.2 * len(SPS)), squeeze=False)
     summary, cheapest, failures, cmds = [], [], [], []
@@ -61,7 +63,7 @@ def run(w, figdir):
                 cmds.append(r)
                 if r.rc == 0:
                     t = r.tsv()
-                    ok.append((n, {q: t[q][0] for q in QS}, r.wall))
+                    ok.append((n, {q: t[q][0] for q in QS}, getattr(r, "cpu", r.wall)))
                 else:
                     failures.append(["Sp %g, %s" % (sp, "twist" if tw else "no twist"), "steady N = %d" % n,
                                      "exit %s: %s" % (r.rc, r.message()[:140]), "`%s`" % r.cmd])
@@ -97,7 +99,7 @@ def run(w, figdir):
                                          "`%s`" % r.cmd])
                         continue
                     t = r.tsv()
-                    wl = float(r.log().get("wall_time", r.wall))
+                    wl = getattr(r, "cpu", r.wall)
                     e = err({q: t[q][-1] for q in QS})
                     xs.append(wl)
                     ys.append(e)
@@ -105,7 +107,7 @@ def run(w, figdir):
                 ax.plot(xs, ys, ".--", color="C%d" % (3 + k), label="run from rest, N = %d (rtol %g ... %g)"
                         % (n, RTOLS[0], RTOLS[-1]))
             logaxes(ax)
-            ax.set_xlabel("wall time [s]")
+            ax.set_xlabel("CPU time of the process [s]")
             ax.set_ylabel("max rel. error of Fz, Tz")
             ax.set_title("Sp = %g, %s (reference: Richardson N = %d, %d)" % (sp, "twist" if tw else "no twist", n1, n2),
                          fontsize=9)

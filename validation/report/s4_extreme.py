@@ -151,8 +151,10 @@ def run(w, figdir):
         lg = r.log()
         steps = lg.get("steps", lg.get("newton_iterations", ""))
         fails = ", ".join("%s %s" % (k, lg[k]) for k in ("nonlinear_failures", "error_test_failures") if k in lg)
-        rows.append([name, steps, fails, lg.get("max_drift", ""), g(r.wall, 3), verdict(w, r), "`%s`" % r.cmd])
+        rows.append([name, steps, fails, lg.get("max_drift", ""), g(r.wall, 3), g(r.cpu, 3), verdict(w, r),
+                     "`%s`" % r.cmd])
     sec.p("Steps: IDA steps for runs, Newton iterations for steady states and continuations. Drift: the largest "
-          "constraint drift a run reports. Timeout 300 s each.")
-    sec.table(["case", "steps", "failures", "drift", "wall [s]", "verdict", "command"], rows)
+          "constraint drift a run reports. Timeout 300 s each. Wall: as measured when the command ran (on a shared, "
+          "loaded machine it exceeds the CPU time several-fold); CPU: user + system time of the whirl process.")
+    sec.table(["case", "steps", "failures", "drift", "wall [s]", "CPU [s]", "verdict", "command"], rows)
     return sec.text()

@@ -130,7 +130,7 @@ def run(w, figdir):
         r, rb = fr.result(), fb.result()
     db = rb.rows()
     sec.p("Below onset, `%s` (0.95 Sp_c, the same settings, %s s) ends at delta = %s (%s): it stays twirling."
-          % (rb.cmd, g(rb.wall, 3), g(float(db["delta"][-1]), 3) if db else "n/a",
+          % (rb.cmd, g(rb.cpu, 3), g(float(db["delta"][-1]), 3) if db else "n/a",
              "steady reached" if rb.log().get("steady") else "exit %s%s" % (
                  rb.rc, ": not finished within 600 s" if rb.rc == "timeout" else "")))
     sec.p("**From a run.** `%s` (%s s): the seed's filament from rest at full speed Sp = %s Sp_c, N = %d, "
@@ -138,7 +138,7 @@ def run(w, figdir):
           "grids above: the run must resolve the twirl (Sp ~ 2.5e4 per tau) for the whole run, and a longer or "
           "finer one does not fit the report's 20 minutes; the eigenvalues above give the N-dependence (%s between "
           "N = %d and %d in the onset)." % (
-              r.cmd, g(r.wall, 3), RUN_FRAC, RUN_N, g(t_end / TAU_S, 3), RUN_N, g(t_end / TAU_S, 3),
+              r.cmd, g(r.cpu, 3), RUN_FRAC, RUN_N, g(t_end / TAU_S, 3), RUN_N, g(t_end / TAU_S, 3),
               g(abs(onset[EIGEN_NS[1]][0] / onset[EIGEN_NS[0]][0] - 1), 2)
               if EIGEN_NS[0] in onset and EIGEN_NS[1] in onset else "n/a", EIGEN_NS[0], EIGEN_NS[1]))
     if r.rc != 0 or not os.path.isfile(h5):
@@ -166,15 +166,21 @@ def run(w, figdir):
             k = int(np.argmin(np.abs(d["Sp"] / spc - RUN_FRAC)))
             ev[n] = (float(d["Sp"][k] - d["lead_im"][k]), float(d["lead"][k]))
     e20 = ev.get(RUN_N, (float("nan"), float("nan")))
+    tail = t > t[-1] - 0.1
+    late = float(np.polyfit(t[tail], np.log(delta[tail]), 1)[0]) if tail.sum() > 3 else float("nan")
     sec.p("The run against the eigenvalues at the same Sp = %s Sp_c and N = %d: while delta grows from 1.7e-3 to "
           "0.05 (the linear stage; frames of /series, every 2 s), the tip's angle about the axis turns at %s per tau "
           "in the lab (the eigenvalue: Sp - |Im lambda| = %s) and delta grows at %s per tau (Re lambda = %s). "
           "Relative differences: %s in the frequency, %s in the growth rate -- two independent computations "
           "(time integration by IDA, ARPACK on the linearisation) of the same discrete rod. delta at the end: %s "
-          "(the twirling state below onset: %s)."
+          "(the twirling state below onset: %s), %s."
           % (RUN_FRAC, RUN_N, g(freq, 4), g(e20[0], 4), g(growth, 3), g(e20[1], 3),
              g(abs(freq / e20[0] - 1), 2), g(abs(growth / e20[1] - 1), 2), g(delta[-1], 3),
-             g(float(db["delta"][-1]), 3) if db else "n/a"))
+             g(float(db["delta"][-1]), 3) if db else "n/a",
+             "still growing at %s per tau over the last 0.1 tau: the run ends before the whirl saturates (a "
+             "longer run does not fit the budget), so the figure shows the whirling shape on its way, not the "
+             "final whirl" % g(late, 3) if late > 0.2 * growth else
+             "no longer growing (%s per tau over the last 0.1 tau): the saturated whirl" % g(late, 3)))
     fig, axs = plt.subplots(1, 3, figsize=(14, 4.3))
     ax = axs[0]
     ax.semilogy(t, delta, "C0-")
