@@ -339,17 +339,25 @@ def stability_segments(ax, x, y, stable, color, lw=1.6, label=None):
 # --folds (which traces the same branch and prints only the folds).
 CONT_SP = "0.1:1e5"
 CONT_N = "100"
-# At a large eccentricity the continuation's step control crawls above Sp = 1e4: at psi 15, delta_o/L = 0.2
-# (10 mm), N = 100, 2515 of its 2735 points and most of its 5701 Newton iterations lie in 1e4 ... 1e5 (cache
-# JSON of `whirl continue ... --eccentricity 0.2 --sp 0.1:1e5 --no-twist`).  These branches have no fold
-# (section 7), so there the continuation stops at CONT_SP_ECC and a steady sweep (whirl steady, the same N)
-# carries the curve on to 1e5 -- without a stability verdict, drawn dotted.
-CONT_SP_ECC = "0.1:1e4"
+# At a large eccentricity the continuation's step control crawls at high Sp: at psi 15, N = 100, delta_o/L
+# = 0.2 (10 mm) puts 2515 of its 2735 points (5701 Newton iterations) in Sp = 1e4 ... 1e5, and delta_o/L =
+# 0.8 (40 mm) 7261 of 8073 points (16298 iterations, 22 s CPU) already in 1e3 ... 1e4 (the cache JSON of
+# those `whirl continue` commands).  These branches have no fold (section 7), so the continuation stops at
+# CONT_SP_ECC and a steady sweep (whirl steady, the same N, ext_args) carries the curve on to 1e5 --
+# without a stability verdict, drawn dotted; its Tz rising all the way is the evidence of no further fold.
+CONT_SP_ECC = "0.1:1e3"
 ECC_SLOW = 0.2
 
 
 def cont_range(ecc, model, spr=CONT_SP):
     return CONT_SP_ECC if model == "bend" and ecc >= ECC_SLOW and spr == CONT_SP else spr
+
+
+def ext_args(psi, ecc, n=CONT_N, spr=CONT_SP):
+    """The steady sweep that carries a shortened continuation (cont_range) on to the end of spr."""
+    lo, hi = cont_range(ecc, "bend", spr).split(":")[1], spr.split(":")[1]
+    return ["steady", "--psi", "%g" % psi, "--slenderness", SLENDER, "--eccentricity", "%g" % ecc,
+            "--segments", str(n), "--no-twist", "--sp", "%s:%s:13" % (lo, hi)]
 
 
 def continuation(w, psi, ecc, model, spr=CONT_SP, n=CONT_N):

@@ -5,7 +5,7 @@ unstable dashed (whirl continue prints the stability under torque control)."""
 import numpy as np
 
 from .common import (QUICK, SLENDER, ECC_2MM, Section, g, plt, logaxes, stability_segments, continuations, CONT_N,
-                     cont_range)
+                     cont_range, ext_args)
 
 PSI = (15, 45) if QUICK else (15, 30, 45, 60)
 ECCS = (0.0, 0.04, 0.2, 0.8)         # delta_o = 0, 2, 10, 40 mm over L = 50 mm
@@ -21,9 +21,7 @@ def run(w, figdir):
     # the large eccentricities' continuations stop at 1e4 (common.CONT_SP_ECC); a steady sweep on to 1e5
     ext_keys = [k for k in keys if cont_range(k[1], k[2], SPR) != SPR]
     lo_end = {k: cont_range(k[1], k[2], SPR).split(":")[1] for k in ext_keys}
-    ext = dict(zip(ext_keys, w.map([["steady", "--psi", "%g" % k[0], "--slenderness", SLENDER, "--eccentricity",
-                                     "%g" % k[1], "--segments", N, "--no-twist", "--sp",
-                                     "%s:%s:9" % (lo_end[k], SPR.split(":")[1])] for k in ext_keys])))
+    ext = dict(zip(ext_keys, w.map([ext_args(k[0], k[1], N, SPR) for k in ext_keys])))
     res = {k: v[0] for k, v in cont.items()}
     data, fails = {}, []
     for k, r in res.items():
@@ -38,8 +36,9 @@ def run(w, figdir):
           "L/a = %s, N = %s, Sp = %s. Solid: stable, dashed: unstable.%s" % (
               SLENDER, N, SPR, "" if not ext_keys else
               " delta_o = 10 and 40 mm: the continuation to Sp = %s, then dotted a steady sweep (`whirl steady`, "
-              "no stability verdict) to %s: above 1e4 the continuation's step control takes ~2500 steps there "
-              "(measured at psi 15, 10 mm: 2515 of 2735 points), and these branches have no fold." % (
+              "no stability verdict) to %s: at these eccentricities the continuation's step control crawls at high Sp "
+              "(measured at psi 15, N = 100: 10 mm, 2515 of 2735 points in 1e4 ... 1e5; 40 mm, 7261 of 8073 "
+              "points in 1e3 ... 1e4), and these branches have no fold (section 7)." % (
                   lo_end[ext_keys[0]], SPR.split(":")[1])))
     cols = len(PSI)
 

@@ -121,7 +121,7 @@ def run(w, figdir):
                                  "%s (%s s, error %s)" % (good[0][2], g(good[0][1], 3), g(good[0][0], 2))
                                  if good else "none reached"])
     fig.tight_layout()
-    sec.figure(fig, "s3_work_precision.png", "work-precision: error against wall time", cmds)
+    sec.figure(fig, "s3_work_precision.png", "work-precision: error against the CPU time of the process", cmds)
     sec.p("References and observed orders (slope of the steady error against N):")
     sec.table(["Sp", "rod", "Fz ref", "Tz ref", "from N", "order", "finest command"], summary)
     sec.p("The cheapest settings that reach each accuracy in both Fz and Tz (the commands are in the list above):")

@@ -4,7 +4,7 @@ import math
 
 import numpy as np
 
-from .common import SLENDER, ECC_2MM, Section, g, slope, continuations
+from .common import SLENDER, ECC_2MM, CONT_SP, Section, g, slope, continuations, ext_args
 
 S = ["--slenderness", SLENDER]
 
@@ -67,9 +67,19 @@ def run(w, figdir):
                 rows.append(["high eccentricity kills the unstable branch (delta_o = %s)" % name, model,
                              "failed: " + r.message()[:100], "`%s`" % rf.cmd])
                 continue
-            rows.append(["high eccentricity kills the unstable branch (delta_o = %s)" % name, model,
-                         ("holds: no fold" if len(f["Sp"]) == 0 else "refuted: folds at %s" %
-                          ", ".join(g(x, 3) for x in f["Sp"])), "`%s`" % rf.cmd])
+            upto = r.args[r.args.index("--sp") + 1].split(":")[1]
+            verdict = ("holds: no fold for Sp up to %s" % upto if len(f["Sp"]) == 0 else "refuted: folds at %s" %
+                       ", ".join(g(x, 3) for x in f["Sp"]))
+            cmds_ = "`%s`" % rf.cmd
+            if m == "bend" and upto != CONT_SP.split(":")[1]:
+                x = w.run(ext_args(15, e))
+                xd = x.rows()
+                if xd and len(xd["Tz"]) > 1:
+                    verdict += "; beyond, Tz %s along the steady sweep to %s" % (
+                        "rises monotonically" if np.all(np.diff(xd["Tz"]) > 0) else "does NOT rise monotonically",
+                        g(xd["Sp"][-1], 3))
+                cmds_ += ", `%s`" % x.cmd
+            rows.append(["high eccentricity kills the unstable branch (delta_o = %s)" % name, model, verdict, cmds_])
     from figures.common import jumps, branches
     for model, m in (("linear", "linear"), ("rod", "bend")):
         c, d, f, rf = cont[(15, ECC_2MM, m)]
