@@ -62,9 +62,11 @@ def main(argv=None):
             "Binary SHA-256 `%s`; %s mode; %d whirl runs computed, %d reused from the cache; %.0f s."
             % (w.hash[:16], "quick (REPORT_QUICK=1)" if QUICK else "full", w.ran, w.hits, time.monotonic() - t0), "",
             "Per section, the time this regeneration took and the CPU and wall time recorded when each of its "
-            "commands ran (CPU: user + system of the whirl process, which load on the machine does not inflate; "
-            "%d workers): %s; load average at the end %s." % (a.jobs, "; ".join(times),
-                                                            " ".join("%.2f" % x for x in os.getloadavg())), ""]
+            "commands ran (each command counted in the first section that uses it; CPU: user + system of the "
+            "whirl process, which load on the machine does not inflate; %d workers): %s; load average at the "
+            "end %s. In all: the commands' recorded CPU %.0f s, wall %.0f s." % (a.jobs, "; ".join(times),
+                                                            " ".join("%.2f" % x for x in os.getloadavg()),
+                                                            w.rec_cpu, w.rec_wall), ""]
     os.makedirs(out_dir, exist_ok=True)
     with open(a.out, "w") as fh:
         fh.write("\n".join(head) + "\n" + "\n".join(parts))

@@ -163,9 +163,14 @@ class Whirl:
         self._lock = threading.Lock()
         self.rec_wall = 0.0   # the wall and CPU times recorded for every result served (computed or cached)
         self.rec_cpu = 0.0
+        self._seen = set()
 
-    def account(self, wall, cpu):
+    def account(self, key, wall, cpu):
+        """Sum the recorded times, each command line once per regeneration (sections share commands)."""
         with self._lock:
+            if key in self._seen:
+                return
+            self._seen.add(key)
             self.rec_wall += wall
             self.rec_cpu += cpu
 
@@ -192,7 +197,7 @@ class Whirl:
                 with open(path) as fh:
                     d = json.load(fh)
                 self.hits += 1
-                self.account(d["wall"], d.get("cpu", d["wall"]))
+                self.account(key, d["wall"], d.get("cpu", d["wall"]))
                 return Result(args, d["rc"], d["out"], d["err"], d["wall"], True, exe, d.get("cpu"))
             except (OSError, ValueError, KeyError):
                 pass
@@ -200,7 +205,7 @@ class Whirl:
         rc, out, err, cpu = run_measured((exe or [self.exe]) + args, timeout)
         wall = time.monotonic() - t0
         self.ran += 1
-        self.account(wall, cpu)
+        self.account(key, wall, cpu)
         tmp = path + ".tmp%d.%d" % (os.getpid(), threading.get_ident())
         with open(tmp, "w") as fh:
             json.dump({"args": args, "rc": rc, "out": out, "err": err, "wall": wall, "cpu": cpu}, fh)
