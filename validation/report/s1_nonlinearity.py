@@ -172,13 +172,13 @@ def cusp(sec, w):
     lo = [0.0] * len(psis)
     hi = [2 * e for e in ec]      # the rod's E_c was 0.6 ... 0.95 of the linear one at psi 15 ... 45
     # the bracket's upper end must have no fold (else the bisection would be meaningless)
-    top = w.map([["continue"] + base(psi, h) + ["--segments", "100", "--no-twist", "--sp", "1:1e3", "--folds"]
+    top = w.map([["continue"] + base(psi, h) + ["--segments", "100", "--no-twist", "--sp", "0.1:1e3", "--folds"]
                  for psi, h in zip(psis, hi)])
     cmds += top
     ok = [r.rc == 0 and len(r.tsv()["Sp"]) == 0 for r in top]
     for _ in range(steps):
         mids = [0.5 * (l + h) for l, h in zip(lo, hi)]
-        rs = w.map([["continue"] + base(psi, m) + ["--segments", "100", "--no-twist", "--sp", "1:1e3", "--folds"]
+        rs = w.map([["continue"] + base(psi, m) + ["--segments", "100", "--no-twist", "--sp", "0.1:1e3", "--folds"]
                     for psi, m in zip(psis, mids)])
         cmds += rs
         for i, r in enumerate(rs):
@@ -189,6 +189,11 @@ def cusp(sec, w):
                      "bracket failed: folds at 2 E_c", g(0.5 * (lo[i] + hi[i]) / ec[i], 3)])
     sec.table(["psi", "linear E_c (whirl linear --cusp)", "rod, no twist, bisection (2 folds below, none above)",
                "rod / linear"], rows)
+    sec.p("The bisection runs `whirl continue --folds` over Sp = 0.1 ... 1e3 (the folds that merge lie at Sp 13 ... "
+          "81; the same steps as over 0.1 ... 1e5 up to 1e3, at a seventh of the cost). Near the cusp the two folds "
+          "come closer than the continuation's step and it stops seeing them (a start at Sp = 1 instead of 0.1 "
+          "misses the pair at psi 15, E = 0.0777 that the start at 0.1 finds), so the rod's E_c here is a lower "
+          "bound, resolved to the bisection's bracket.")
     sec.commands(cmds, "commands of the cusp bisection")
 
 
