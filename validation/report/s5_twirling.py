@@ -137,8 +137,9 @@ def run(w, figdir):
           "psi = 0.01 deg (the imperfection that seeds the instability), %s tau. N = %d and %s tau rather than the "
           "grids above: the run must resolve the twirl (Sp ~ 2.5e4 per tau) for the whole run, and a longer or "
           "finer one does not fit the report's 20 minutes; the eigenvalues above give the N-dependence (%s between "
-          "N = %d and %d in the onset). 1.1 rather than 1.05 Sp_c: Re lambda is about twice as large there (the "
-          "table's N = 20 eigenvalues), so the whirl grows out of the imperfection in half the simulated time." % (
+          "N = %d and %d in the onset). 1.1 rather than 1.05 Sp_c: Re lambda is more than twice as large there (3.06 against 1.37 per tau, "
+          "the N = 20 eigenvalue command above), so the whirl grows out of the imperfection in half the simulated "
+          "time." % (
               r.cmd, g(r.cpu, 3), RUN_FRAC, RUN_N, g(t_end / TAU_S, 3), RUN_N, g(t_end / TAU_S, 3),
               g(abs(onset[EIGEN_NS[1]][0] / onset[EIGEN_NS[0]][0] - 1), 2)
               if EIGEN_NS[0] in onset and EIGEN_NS[1] in onset else "n/a", EIGEN_NS[0], EIGEN_NS[1]))
