@@ -45,7 +45,7 @@ def run(w, figdir):
               "iterations at psi 60, delta_o 2 mm): `bin/whirl continue --psi 60 --slenderness %s --eccentricity "
               "0.04 --segments 50 --sp 0.1:1e5` takes about as many iterations (9769) at half the cost each, but "
               "puts the folds above Sp = 2e4 at 2.35e4, 8.36e3, 2.84e4, 1.26e4, 3.66e4, 2.35e4, 5.09e4, 4.75e4 "
-              "against N = 100's 2.34e4, 8.14e3, 2.78e4, 1.23e4, 3.52e4, 2.14e4, 4.62e4, 4.04e4 (3 ... 18 %%), and "
+              "against N = 100's 2.34e4, 8.14e3, 2.78e4, 1.23e4, 3.52e4, 2.14e4, 4.62e4, 4.04e4 (0.4 ... 18 %%), and "
               "misses the last pair: not accurate enough for the figures." % (N, SLENDER))
     cols = len(PSI)
 
