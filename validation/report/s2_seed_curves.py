@@ -4,29 +4,28 @@ unstable dashed (whirl continue prints the stability under torque control)."""
 
 import numpy as np
 
-from .common import QUICK, SLENDER, ECC_2MM, Section, g, plt, logaxes, stability_segments
+from .common import (QUICK, SLENDER, ECC_2MM, Section, g, plt, logaxes, stability_segments, continuations, CONT_N,
+                     cont_range, ext_args)
 
 PSI = (15, 45) if QUICK else (15, 30, 45, 60)
 ECCS = (0.0, 0.04, 0.2, 0.8)         # delta_o = 0, 2, 10, 40 mm over L = 50 mm
 SPR = "0.1:1e4" if QUICK else "0.1:1e5"
-N = "50" if QUICK else "100"
+N = "50" if QUICK else CONT_N
 MODELS = {"linear": ("0.2", 0.9), "bend": ("C0", 2.0), "twist": ("C3", 1.5)}
-
-
-def args(psi, ecc, model):
-    a = ["continue", "--psi", "%g" % psi, "--slenderness", SLENDER, "--eccentricity", "%g" % ecc, "--sp", SPR]
-    if model == "linear":
-        return a + ["--linear"]
-    return a + ["--segments", N] + (["--no-twist"] if model == "bend" else [])
 
 
 def run(w, figdir):
     sec = Section("2. The seed's curves with the rod", figdir)
     keys = [(p, e, m) for p in PSI for e in ECCS for m in MODELS if m != "twist" or e in (0.0, ECC_2MM)]
-    res = dict(zip(keys, w.map([args(*k) for k in keys])))
+    cont = continuations(w, keys, spr=SPR, n=N)
+    # the large eccentricities' continuations stop at 1e4 (common.CONT_SP_ECC); a steady sweep on to 1e5
+    ext_keys = [k for k in keys if cont_range(k[1], k[2], SPR) != SPR]
+    lo_end = {k: cont_range(k[1], k[2], SPR).split(":")[1] for k in ext_keys}
+    ext = dict(zip(ext_keys, w.map([ext_args(k[0], k[1], N, SPR) for k in ext_keys])))
+    res = {k: v[0] for k, v in cont.items()}
     data, fails = {}, []
     for k, r in res.items():
-        d = r.rows()
+        d = cont[k][1]
         if r.rc != 0:
             fails.append([str(k[0]), str(k[1]), k[2], "exit %s: %s" % (r.rc, r.message()[:120]),
                           g(d["Sp"][-1], 4) if d else "none", "`%s`" % r.cmd])
@@ -34,7 +33,20 @@ def run(w, figdir):
             data[k] = d
     sec.p("whirl continue (pseudo-arclength, the stability column under a constant axial torque) for the rod "
           "without twist (blue), with twist (red, delta_o = 0 and 2 mm) and the linear model (`--linear`, grey), "
-          "L/a = %s, N = %s, Sp = %s. Solid: stable, dashed: unstable." % (SLENDER, N, SPR))
+          "L/a = %s, N = %s, Sp = %s. Solid: stable, dashed: unstable.%s" % (
+              SLENDER, N, SPR, "" if not ext_keys else
+              " delta_o = 10 and 40 mm: the continuation to Sp = %s, then dotted a steady sweep (`whirl steady`, "
+              "no stability verdict) to %s: at these eccentricities the continuation's step control crawls at high Sp "
+              "(measured at psi 15, N = 100: 10 mm, 2515 of 2735 points in 1e4 ... 1e5; 40 mm, 7261 of 8073 "
+              "points in 1e3 ... 1e4), and these branches have no fold (section 7)." % (
+                  lo_end[ext_keys[0]], SPR.split(":")[1])))
+    if not QUICK:
+        sec.p("N = %s, not 50, for the continuations with twist, the costliest of the report (up to 10530 Newton "
+              "iterations at psi 60, delta_o 2 mm): `bin/whirl continue --psi 60 --slenderness %s --eccentricity "
+              "0.04 --segments 50 --sp 0.1:1e5` takes about as many iterations (9769) at half the cost each, but "
+              "puts the folds above Sp = 2e4 at 2.35e4, 8.36e3, 2.84e4, 1.26e4, 3.66e4, 2.35e4, 5.09e4, 4.75e4 "
+              "against N = 100's 2.34e4, 8.14e3, 2.78e4, 1.23e4, 3.52e4, 2.14e4, 4.62e4, 4.04e4 (0.4 ... 18 %%), and "
+              "misses the last pair: not accurate enough for the figures." % (N, SLENDER))
     cols = len(PSI)
 
     def panel_set(name, title, xk, yk, eccs, logx=True, logy=True, absy=False):
@@ -55,6 +67,11 @@ def run(w, figdir):
                         continue
                     stability_segments(ax, d[xk], y, d["stable"], c, lw)
                     cmds.append(res[(psi, e, m)])
+                    x = ext.get((psi, e, m))
+                    if x is not None and x.rows():
+                        xd = x.rows()
+                        ax.plot(xd[xk], np.abs(xd[yk]) if absy else xd[yk], ":", color=c, lw=lw)
+                        cmds.append(x)
             logaxes(ax, logx, logy)
             ax.set_title(r"$\psi = %g^\circ$" % psi)
             ax.set_xlabel(xk)
@@ -81,3 +98,4 @@ def run(w, figdir):
     else:
         sec.p("Every continuation reached the end of its range.")
     return sec.text()
+
