@@ -25,6 +25,7 @@
 #include "whirl/observables.h"
 #include "whirl/rod.h"
 #include "whirl/states.h"
+#include "whirl/steady.h"
 
 #define WHIRL_ACCURACY_DTHETA_FLOOR 1e-2
 
@@ -51,5 +52,55 @@ int whirl_accuracy_sweep(const whirl_rod_params *p, const double *sp, int count,
                          int n_start, int n_max, whirl_observables *best, double *err,
                          int *segments, whirl_states **states,
                          const whirl_states_column *extra, int nextra);
+
+
+/* whirl continue --accuracy: the branch of steady states, and its folds of
+ * Tz(Sp), at the resolution that meets rel (docs/model.md, "Accuracy").
+ *
+ * Continuation parametrises the points by arclength, so the points of two
+ * traces at different N do not correspond.  The branch is therefore traced
+ * once (whirl_continue) at N_t = n_start (doubled if that trace fails); its
+ * points fix the values of a parameter that is good on the branch, ln Sp
+ * (under speed control every Sp has its state: the branch is a graph over
+ * Sp, and the folds of Tz(Sp) are where Tz, not Sp, turns), and at 2 N_t,
+ * 4 N_t, ... every point is solved again at its Sp (whirl_steady_goto,
+ * walking along the branch) and every fold located again at that N
+ * (whirl_accuracy_fold, started from the fold of the resolution before).
+ * If the trace's Sp ever decreases (a fold of the branch in Sp, which no
+ * measured case has) the comparison at equal Sp is not defined there and
+ * the call fails (WHIRL_ENUMERIC, the message names Sp).  Each row's
+ * values at the last three resolutions give its best values and error
+ * estimates as whirl_accuracy_estimate does; a fold's Sp is estimated the
+ * same way (err_sp).  N doubles until every row's every estimate is <= rel,
+ * or fails past n_max (WHIRL_ENUMERIC, the message naming the worst row and
+ * observable); a resolution at which a solve fails restarts the chain of
+ * three above it.  The stability (under torque control) is that of the
+ * finest N's state at the row's Sp; a fold's is 0. */
+typedef struct {
+  whirl_observables best; /* best values (best.sp: the point's Sp, or the fold's best Sp) */
+  double err[WHIRL_ACCURACY_NOBS]; /* Fz Tz Txy delta dtheta, relative (as above) */
+  double err_sp; /* relative error estimate of Sp: 0 for a point (its Sp is given) */
+  int fold;      /* 1: a fold of Tz(Sp) */
+  int stable;    /* whirl_stability_torque's verdict at the finest N (0 at a fold) */
+  double lead;   /* its largest Re lambda (1/tau); 0 at a fold */
+} whirl_accuracy_row;
+
+/* Out: *rows (count rows in branch order, the caller frees them), *count,
+ * *segments (the finest N), and with states != NULL the states at that N
+ * (extra columns as given, zeros until the caller sets them).  folds_only:
+ * only the folds (the points of the trace are not solved again). */
+int whirl_accuracy_branch(const whirl_rod_params *p, double sp0, double sp1, double rel,
+                          int n_start, int n_max, int folds_only, whirl_accuracy_row **rows,
+                          int *count, int *segments, whirl_states **states,
+                          const whirl_states_column *extra, int nextra);
+
+/* The fold of Tz(Sp) of the steady object's rod nearest sp_guess: the root
+ * in mu = ln Sp of dTz/dmu = grad Tz . dy/dmu + dTz/dmu|_y, dy/dmu = -R_y^-1
+ * dR/dmu, by the secant method until a sign change brackets it, then the
+ * Illinois method to 1e-11 in mu.  Each evaluation is a steady state at Sp
+ * (whirl_steady_goto from the current one); the state is left at the fold
+ * and *obs has its observables.  WHIRL_ENOTFOUND when no sign change is
+ * found within a factor 2 of sp_guess (no fold there at this N). */
+int whirl_accuracy_fold(whirl_steady *sd, double sp_guess, whirl_observables *obs);
 
 #endif

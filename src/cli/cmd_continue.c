@@ -3,17 +3,21 @@
  *
  *   whirl continue --psi DEG --slenderness L_OVER_A [--drag-ratio R]
  *                  --eccentricity E --segments N [--no-twist] [--linear]
- *                  [--sp MIN:MAX] [--folds] [-o OUT.h5]
+ *                  [--sp MIN:MAX] [--folds] [--accuracy REL] [-o OUT.h5]
  *
  * Columns: those of whirl steady, and `stable` (1 stable under torque
  * control, 0 not; a fold row is marginal and has 0).  With -o the printed
- * states are written too (whirl/states.h, docs/output.md "Steady states"). */
+ * states are written too (whirl/states.h, docs/output.md "Steady states").
+ * With --accuracy the number of segments is chosen (whirl_accuracy_branch:
+ * the branch traced once, its points solved again at their Sp and its folds
+ * located again at N doubled until the Richardson estimates meet REL). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 
 #include "cli/commands.h"
 #include "cli/problem.h"
+#include "whirl/accuracy.h"
 #include "whirl/continuation.h"
 #include "whirl/error.h"
 #include "whirl/linear.h"
@@ -42,6 +46,60 @@ static int print_point(void *ctx, const whirl_branch_point *pt)
   if (pc->sts != NULL) {
     const double ex[2] = {pt->stable, pt->fold};
     return whirl_states_add(pc->sts, pt->rod, pt->y, &pt->obs, ex) != WHIRL_OK;
+  }
+  return 0;
+}
+
+static const whirl_states_column acc_cols[8] = {
+    {"stable", "1", "1 if linearly stable under a constant axial torque (actuation B), 0 if not "
+                    "(and at a fold), 2 not resolved; at the finest N"},
+    {"fold", "1", "1 for a fold of Tz(Sp), 0 for a point of the branch"},
+    {"err_Fz", "1", "estimated relative error of Fz (docs/model.md, Accuracy)"},
+    {"err_Tz", "1", "estimated relative error of Tz"},
+    {"err_Txy", "1", "estimated relative error of Txy"},
+    {"err_delta", "1", "estimated relative error of delta"},
+    {"err_dtheta", "1", "estimated error of dtheta relative to max(|dtheta|, 0.01 rad)"},
+    {"err_Sp", "1", "estimated relative error of Sp (0 for a point: its Sp is given; a fold's)"}};
+
+/* --accuracy: N doubled from 25 up to 6400 (whirl_accuracy_branch); the
+ * columns of the branch, then segments err_Fz err_Tz err_Txy err_delta
+ * err_dtheta err_Sp. */
+static int continue_accuracy(const whirl_rod_params *rp, const cli_problem *pb, int folds,
+                             double rel, const char *out)
+{
+  whirl_accuracy_row *rows = NULL;
+  int count = 0, n = 0;
+  whirl_states *sts = NULL;
+  int st = whirl_accuracy_branch(rp, pb->sp.min, pb->sp.max, rel, 25, 6400, folds, &rows,
+                                 &count, &n, out != NULL ? &sts : NULL, acc_cols, 8);
+  if (st == WHIRL_OK) {
+    whirl_tsv_observables_header(
+        stdout, "stable\tsegments\terr_Fz\terr_Tz\terr_Txy\terr_delta\terr_dtheta\terr_Sp");
+    for (int k = 0; k < count; k++) {
+      const whirl_accuracy_row *r = &rows[k];
+      double extra[8] = {r->stable, n, r->err[0], r->err[1], r->err[2], r->err[3], r->err[4],
+                         r->err_sp};
+      whirl_tsv_observables_row(stdout, &r->best, extra, 8);
+      if (sts != NULL) {
+        const double ex[8] = {r->stable, r->fold, r->err[0], r->err[1], r->err[2], r->err[3],
+                              r->err[4], r->err_sp};
+        (void)whirl_states_set_row(sts, k, &r->best, ex); /* k < count: cannot fail */
+      }
+    }
+    if (out != NULL) {
+      st = whirl_states_write(sts, out, whirl_cli_command_line(), 1 / pb->slenderness);
+    }
+  }
+  whirl_states_free(sts);
+  free(rows);
+  if (st != WHIRL_OK) {
+    fflush(stdout);
+    fprintf(stderr, "whirl continue: %s\n", whirl_error_message());
+    return whirl_status_exit_code(st) == 2 ? 1 : whirl_status_exit_code(st);
+  }
+  fprintf(stderr, "segments=%d\n", n);
+  if (out != NULL) {
+    fprintf(stderr, "output=%s\n", out);
   }
   return 0;
 }
@@ -90,8 +148,9 @@ int whirl_cmd_continue(int argc, char **argv)
 {
   cli_problem pb;
   int segments = 100, no_twist = 0, linear = 0, folds = 0;
+  double accuracy = 0;
   const char *out = NULL;
-  cli_opt opts[CLI_PROBLEM_NOPTS + 5];
+  cli_opt opts[CLI_PROBLEM_NOPTS + 6];
   cli_problem_init(&pb, opts, "0.1:1e4");
   pb.sp.parts = 2;
   opts[4].help = "Sperm numbers, MIN:MAX, traced from MIN to MAX";
@@ -107,11 +166,20 @@ int whirl_cmd_continue(int argc, char **argv)
                 "also write the printed states (shapes, tension, twist, the columns and `fold`) "
                 "to OUT.h5 and OUT.xmf (docs/output.md, Steady states)",
                 OPT_STRING, &out, 0};
+  opts[CLI_PROBLEM_NOPTS + 5] =
+      (cli_opt){"--accuracy", "REL", "-", "",
+                "choose the segments (N = 25, 50, ... up to 6400, one N for the branch) so that "
+                "every printed observable's estimated relative error is <= REL: the branch is "
+                "traced once, its points solved again at their Sp and its folds located again "
+                "at each N; prints the Richardson-extrapolated values and the columns segments "
+                "err_Fz err_Tz err_Txy err_delta err_dtheta err_Sp (err_Sp: a fold's; 0 for a "
+                "point, whose Sp is given); exit 1 if N = 6400 does not meet REL",
+                OPT_DOUBLE, &accuracy, 0};
   cli_spec spec = {"continue", "whirl continue [options]",
                    "Steady rotating states traced by pseudo-arclength continuation through the\n"
                    "folds of Tz(Sp); columns Sp Fz Tz Txy delta dtheta stable (stable: 1 if\n"
                    "linearly stable under a constant axial torque, actuation B).",
-                   opts, CLI_PROBLEM_NOPTS + 5, 0, 0, {0}};
+                   opts, CLI_PROBLEM_NOPTS + 6, 0, 0, {0}};
   int st = cli_problem_parse(&spec, &pb, argc, argv);
   if (st >= 0) {
     return st;
@@ -130,6 +198,16 @@ int whirl_cmd_continue(int argc, char **argv)
   if (linear && out != NULL) {
     return cli_bad(&spec, "-o", "not with --linear (its shapes: whirl linear --shape -o)");
   }
+  const int acc = cli_find(&spec, "--accuracy")->given;
+  if (acc && !(accuracy > 0 && accuracy < 1)) {
+    return cli_bad(&spec, "--accuracy", "%g: give a relative error in (0, 1)", accuracy);
+  }
+  if (acc && cli_find(&spec, "--segments")->given) {
+    return cli_bad(&spec, "--accuracy", "chooses the segments itself: not with --segments");
+  }
+  if (acc && linear) {
+    return cli_bad(&spec, "--accuracy", "not with --linear (its values are exact)");
+  }
   if (linear) {
     whirl_tsv_observables_header(stdout, "stable");
     return linear_branch(&pb, folds);
@@ -138,6 +216,13 @@ int whirl_cmd_continue(int argc, char **argv)
   if (out != NULL && (st = whirl_outpath_claim("-o", out, WHIRL_OUTPATH_XMF, NULL, 0)) != WHIRL_OK) {
     fprintf(stderr, "whirl continue: %s\n", whirl_error_message());
     return whirl_status_exit_code(st);
+  }
+  if (acc) {
+    st = continue_accuracy(&rp, &pb, folds, accuracy, out);
+    if (out != NULL) {
+      whirl_outpath_release(out);
+    }
+    return st;
   }
   print_ctx pc = {folds, NULL};
   if (out != NULL && (pc.sts = whirl_states_alloc(&rp, cont_cols, 2)) == NULL) {

@@ -3,10 +3,14 @@
 #include "whirl/accuracy.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "whirl/band.h"
+#include "whirl/continuation.h"
 #include "whirl/error.h"
+#include "whirl/stability.h"
 #include "whirl/steady.h"
 
 static const double floors[WHIRL_ACCURACY_NOBS] = {1e-12, 1e-12, 1e-12, 1e-12,
@@ -180,4 +184,383 @@ int whirl_accuracy_sweep(const whirl_rod_params *p, const double *sp, int count,
   free(lv[2]);
   free(zero);
   return st;
+}
+
+/* ---- whirl continue --accuracy: folds and the branch (whirl/accuracy.h) ---- */
+
+typedef struct {
+  int n;
+  whirl_band *jac;
+  double *zero, *r, *col, *dtz;
+} fold_work;
+
+static void fold_work_free(fold_work *w)
+{
+  whirl_band_free(w->jac);
+  free(w->zero);
+  free(w->r);
+  free(w->col);
+  free(w->dtz);
+}
+
+static int fold_work_alloc(fold_work *w, whirl_rod *rod)
+{
+  const int n = whirl_rod_size(rod), bw = whirl_rod_bandwidth(rod);
+  *w = (fold_work){n, whirl_band_alloc(n, bw, bw), calloc((size_t)n, sizeof(double)),
+                   malloc((size_t)n * sizeof(double)), malloc((size_t)n * sizeof(double)),
+                   malloc((size_t)n * sizeof(double))};
+  return w->jac && w->zero && w->r && w->col && w->dtz;
+}
+
+/* dTz/dmu along the branch at the steady object's state (mu = ln Sp):
+ * dy/dmu = -R_y^-1 dR/dmu (dR/dmu = Omega dR/dOmega, whirl_rod_rate_column
+ * with dom = Omega), then grad Tz . dy/dmu + Omega dTz/dOmega. */
+static int dtz_dmu(whirl_steady *sd, fold_work *w, double *g)
+{
+  whirl_rod *rod = whirl_steady_rod(sd);
+  const double *y = whirl_steady_state(sd);
+  whirl_observables o;
+  whirl_steady_observables(sd, &o);
+  const double om = o.sp;
+  if (whirl_rod_jacobian(rod, om, 0, y, w->zero, w->jac) != 0 ||
+      whirl_band_factor(w->jac) != WHIRL_OK ||
+      whirl_rod_rate_column(rod, om, om, y, w->zero, w->r, w->col) != 0 ||
+      whirl_band_solve(w->jac, w->col) != WHIRL_OK) {
+    WHIRL_FAIL(WHIRL_ENUMERIC, "accuracy: the branch's tangent at Sp = %g is not defined", om);
+  }
+  double dom = 0;
+  whirl_rod_axial_torque(rod, om, y, w->zero, w->dtz, NULL, &dom);
+  double s = dom * om;
+  for (int i = 0; i < w->n; i++) {
+    s -= w->dtz[i] * w->col[i];
+  }
+  *g = s;
+  return isfinite(s) ? WHIRL_OK : whirl_error_set(WHIRL_ENUMERIC, "accuracy: dTz/dSp at Sp = %g is not finite", om);
+}
+
+/* The steady state at mu and dTz/dmu there. */
+static int g_at(whirl_steady *sd, fold_work *w, double mu, double *g)
+{
+  const int st = whirl_steady_goto(sd, exp(mu));
+  return st != WHIRL_OK ? st : dtz_dmu(sd, w, g);
+}
+
+int whirl_accuracy_fold(whirl_steady *sd, double sp_guess, whirl_observables *obs)
+{
+  if (!(sp_guess > 0 && isfinite(sp_guess))) {
+    WHIRL_FAIL(WHIRL_EINVAL, "accuracy: fold guess Sp = %g", sp_guess);
+  }
+  fold_work w;
+  if (!fold_work_alloc(&w, whirl_steady_rod(sd))) {
+    fold_work_free(&w);
+    WHIRL_FAIL(WHIRL_ENOMEM, "accuracy: no memory for the fold");
+  }
+  const double mu0 = log(sp_guess);
+  double a = mu0, b = mu0 + 1e-3, ga = 0, gb = 0;
+  int st = g_at(sd, &w, a, &ga);
+  if (st == WHIRL_OK) {
+    st = g_at(sd, &w, b, &gb);
+  }
+  /* secant steps (at most 0.05 in mu each, within ln 2 of the guess) until
+   * a sign change brackets the root */
+  for (int it = 0; st == WHIRL_OK && ga != 0 && gb != 0 && (ga < 0) == (gb < 0); it++) {
+    double c = gb != ga ? b - gb * (b - a) / (gb - ga) : b + (b - a);
+    c = fmin(fmax(c, b - 0.05), b + 0.05);
+    if (it >= 40 || fabs(c - mu0) > log(2.0)) {
+      st = whirl_error_set(WHIRL_ENOTFOUND, "accuracy: no fold of Tz(Sp) near Sp = %g", sp_guess);
+      break;
+    }
+    a = b;
+    ga = gb;
+    b = c;
+    st = g_at(sd, &w, b, &gb);
+  }
+  /* Illinois on [a, b] (in either order) */
+  double m = gb == 0 ? b : a;
+  if (st == WHIRL_OK && ga != 0 && gb != 0) {
+    int side = 0;
+    for (int it = 0; it < 60 && st == WHIRL_OK; it++) {
+      m = (a * gb - b * ga) / (gb - ga);
+      double gm = 0;
+      if ((st = g_at(sd, &w, m, &gm)) != WHIRL_OK || gm == 0 ||
+          fabs(b - a) <= 1e-11 * fmax(1, fabs(m))) {
+        break;
+      }
+      if ((gm < 0) == (ga < 0)) {
+        a = m;
+        ga = gm;
+        if (side == -1) {
+          gb /= 2;
+        }
+        side = -1;
+      } else {
+        b = m;
+        gb = gm;
+        if (side == 1) {
+          ga /= 2;
+        }
+        side = 1;
+      }
+    }
+  }
+  if (st == WHIRL_OK) {
+    st = whirl_steady_goto(sd, exp(m));
+  }
+  if (st == WHIRL_OK) {
+    whirl_steady_observables(sd, obs);
+  }
+  fold_work_free(&w);
+  return st;
+}
+
+typedef struct {
+  double sp;       /* the point's Sp, or the fold's Sp at the last resolution */
+  int fold;
+  whirl_observables obs; /* at the trace */
+} target;
+
+typedef struct {
+  target *t;
+  int count, cap, folds_only, nomem;
+} trace_ctx;
+
+static int collect(void *ctx, const whirl_branch_point *pt)
+{
+  trace_ctx *tc = ctx;
+  if (tc->folds_only && !pt->fold) {
+    return 0;
+  }
+  if (tc->count == tc->cap) {
+    const int cap = tc->cap ? 2 * tc->cap : 64;
+    target *t = realloc(tc->t, (size_t)cap * sizeof *t);
+    if (t == NULL) {
+      tc->nomem = 1;
+      return 1;
+    }
+    tc->t = t;
+    tc->cap = cap;
+  }
+  tc->t[tc->count++] = (target){pt->obs.sp, pt->fold, pt->obs};
+  return 0;
+}
+
+/* All targets solved again at N segments, walking along the branch: the
+ * points at their Sp, the folds from their last Sp.  obs[count], and the
+ * states into ys[count x size]; on success *out is the steady object (the
+ * rod of N, for the stability), which the caller frees. */
+static int walk(const whirl_rod_params *p0, int n, const target *t, int count,
+                whirl_observables *obs, double **ys, whirl_steady **out)
+{
+  whirl_rod_params q = *p0;
+  q.segments = n;
+  whirl_steady *sd = whirl_steady_alloc(&q);
+  if (sd == NULL) {
+    WHIRL_FAIL(WHIRL_ENOMEM, "accuracy: cannot allocate the rod (N = %d)", n);
+  }
+  const size_t size = (size_t)whirl_rod_size(whirl_steady_rod(sd));
+  free(*ys);
+  if ((*ys = malloc((size_t)count * size * sizeof **ys)) == NULL) {
+    whirl_steady_free(sd);
+    WHIRL_FAIL(WHIRL_ENOMEM, "accuracy: no memory for %d states (N = %d)", count, n);
+  }
+  int st = WHIRL_OK;
+  for (int k = 0; k < count && st == WHIRL_OK; k++) {
+    if (t[k].fold) {
+      st = whirl_accuracy_fold(sd, t[k].sp, &obs[k]);
+    } else if ((st = whirl_steady_goto(sd, t[k].sp)) == WHIRL_OK) {
+      whirl_steady_observables(sd, &obs[k]);
+    }
+    if (st == WHIRL_OK) {
+      memcpy(*ys + (size_t)k * size, whirl_steady_state(sd), size * sizeof **ys);
+    }
+  }
+  if (st != WHIRL_OK) {
+    whirl_steady_free(sd);
+    return st;
+  }
+  *out = sd;
+  return WHIRL_OK;
+}
+
+/* The rows at the finest N: stability, and the states if wanted. */
+static int finish(whirl_steady *sd, const whirl_rod_params *p0, int n, const double *ys,
+                  whirl_accuracy_row *rows, int count, whirl_states **states,
+                  const whirl_states_column *extra, int nextra)
+{
+  whirl_rod *rod = whirl_steady_rod(sd);
+  const size_t size = (size_t)whirl_rod_size(rod);
+  for (int k = 0; k < count; k++) {
+    if (rows[k].fold) {
+      continue;
+    }
+    const int s = whirl_stability_torque(rod, rows[k].best.sp, ys + (size_t)k * size,
+                                         &rows[k].lead);
+    if (s < 0) {
+      return whirl_error_cause(WHIRL_ENUMERIC, "accuracy: the stability at Sp = %g (N = %d)",
+                               rows[k].best.sp, n);
+    }
+    rows[k].stable = s;
+  }
+  if (states == NULL) {
+    return WHIRL_OK;
+  }
+  whirl_rod_params q = *p0;
+  q.segments = n;
+  whirl_states *sts = whirl_states_alloc(&q, extra, nextra);
+  if (sts == NULL) {
+    WHIRL_FAIL(WHIRL_ENOMEM, "accuracy: no memory for the states (N = %d)", n);
+  }
+  for (int k = 0; k < count; k++) {
+    const int st = whirl_states_add(sts, rod, ys + (size_t)k * size, &rows[k].best, NULL);
+    if (st != WHIRL_OK) {
+      whirl_states_free(sts);
+      return st;
+    }
+  }
+  *states = sts;
+  return WHIRL_OK;
+}
+
+int whirl_accuracy_branch(const whirl_rod_params *p, double sp0, double sp1, double rel,
+                          int n_start, int n_max, int folds_only, whirl_accuracy_row **rows,
+                          int *count, int *segments, whirl_states **states,
+                          const whirl_states_column *extra, int nextra)
+{
+  *rows = NULL;
+  *count = 0;
+  if (states != NULL) {
+    *states = NULL;
+  }
+  if (!(rel > 0) || n_start < 2 || n_max < 4 * n_start || !(sp0 > 0 && sp1 > sp0)) {
+    WHIRL_FAIL(WHIRL_EINVAL,
+               "accuracy: need rel > 0, 2 <= N start <= N max/4, 0 < Sp min < Sp max");
+  }
+  /* the trace, at the coarsest N that traces it */
+  trace_ctx tc = {NULL, 0, 0, folds_only, 0};
+  int nt = n_start, st = WHIRL_ENUMERIC;
+  char why[512] = "";
+  for (; nt <= n_max / 4; nt *= 2) {
+    whirl_rod_params q = *p;
+    q.segments = nt;
+    tc.count = 0;
+    st = whirl_continue(&q, sp0, sp1, collect, &tc, NULL);
+    if (tc.nomem) {
+      free(tc.t);
+      WHIRL_FAIL(WHIRL_ENOMEM, "accuracy: no memory for the branch");
+    }
+    if (st == WHIRL_OK) {
+      break;
+    }
+    snprintf(why, sizeof why, "%s", whirl_error_message());
+    whirl_error_clear(); /* a coarse trace may fail where a finer one succeeds */
+  }
+  if (st != WHIRL_OK) {
+    free(tc.t);
+    WHIRL_FAIL(WHIRL_ENUMERIC, "accuracy: the branch could not be traced with N up to %d (%s)",
+               n_max / 4, why);
+  }
+  const int m = tc.count;
+  target *t = tc.t;
+  double prev = 0;
+  for (int k = 0; k < m; k++) {
+    if (!t[k].fold && !(t[k].sp > prev)) {
+      free(t);
+      WHIRL_FAIL(WHIRL_ENUMERIC,
+                 "accuracy: the branch turns back in Sp near Sp = %g (N = %d): its points "
+                 "cannot be compared at equal Sp",
+                 prev, nt);
+    }
+    prev = t[k].fold ? prev : t[k].sp;
+  }
+  whirl_observables *lv[3];
+  for (int j = 0; j < 3; j++) {
+    lv[j] = malloc((size_t)(m > 0 ? m : 1) * sizeof *lv[j]);
+  }
+  whirl_accuracy_row *rw = calloc((size_t)(m > 0 ? m : 1), sizeof *rw);
+  double *ys = NULL;
+  if (lv[0] == NULL || lv[1] == NULL || lv[2] == NULL || rw == NULL) {
+    st = whirl_error_set(WHIRL_ENOMEM, "accuracy: no memory for %d rows", m);
+  } else {
+    for (int k = 0; k < m; k++) {
+      lv[2][k] = t[k].obs;
+      rw[k].fold = t[k].fold;
+    }
+    st = WHIRL_ENUMERIC;
+  }
+  int have = 1, done = 0, wi = 0, wj = 0, n = 2 * nt;
+  double worst = 0;
+  for (; n <= n_max && !done && st != WHIRL_ENOMEM; n *= 2) {
+    whirl_observables *tmp = lv[0];
+    lv[0] = lv[1];
+    lv[1] = lv[2];
+    lv[2] = tmp;
+    whirl_steady *sd = NULL;
+    const int s1 = walk(p, n, t, m, lv[2], &ys, &sd);
+    if (s1 == WHIRL_ENOMEM) {
+      st = s1;
+      break;
+    }
+    if (s1 != WHIRL_OK) {
+      snprintf(why, sizeof why, "N = %d: %s", n, whirl_error_message());
+      whirl_error_clear(); /* a coarse grid may fail where a finer one converges */
+      have = 0;
+      continue;
+    }
+    for (int k = 0; k < m; k++) {
+      if (t[k].fold) {
+        t[k].sp = lv[2][k].sp; /* the next resolution starts from here */
+      }
+    }
+    if (++have < 3) {
+      whirl_steady_free(sd);
+      continue;
+    }
+    have = 3;
+    worst = 0;
+    for (int k = 0; k < m; k++) {
+      double bsp;
+      whirl_accuracy_estimate(&lv[0][k], &lv[1][k], &lv[2][k], &rw[k].best, rw[k].err);
+      rw[k].err_sp = estimate(lv[0][k].sp, lv[1][k].sp, lv[2][k].sp, &bsp) / bsp;
+      rw[k].best.sp = bsp;
+      for (int j = 0; j <= WHIRL_ACCURACY_NOBS; j++) {
+        const double e = j < WHIRL_ACCURACY_NOBS ? rw[k].err[j] : rw[k].err_sp;
+        if (!(e <= worst)) {
+          worst = e;
+          wi = k;
+          wj = j;
+        }
+      }
+    }
+    if (worst <= rel) {
+      done = 1;
+      *segments = n;
+      st = finish(sd, p, n, ys, rw, m, states, extra, nextra);
+    }
+    whirl_steady_free(sd);
+  }
+  if (!done && st != WHIRL_ENOMEM) {
+    if (have < 3) {
+      st = whirl_error_set(WHIRL_ENUMERIC,
+                           "accuracy: fewer than three resolutions up to N = %d converged (%s)",
+                           n_max, why);
+    } else {
+      st = whirl_error_set(WHIRL_ENUMERIC,
+                           "accuracy: %g not met with N up to %d: the estimated relative error of "
+                           "%s at %s Sp = %g is %.3g",
+                           rel, n_max, wj < WHIRL_ACCURACY_NOBS ? names[wj] : "Sp",
+                           t[wi].fold ? "the fold near" : "the point", rw[wi].best.sp, worst);
+    }
+  }
+  free(lv[0]);
+  free(lv[1]);
+  free(lv[2]);
+  free(ys);
+  free(t);
+  if (st != WHIRL_OK) {
+    free(rw);
+    return st;
+  }
+  *rows = rw;
+  *count = m;
+  return WHIRL_OK;
 }
