@@ -7,7 +7,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "whirl/band.h"
 #include "whirl/continuation.h"
 #include "whirl/error.h"
 #include "whirl/stability.h"
@@ -188,61 +187,39 @@ int whirl_accuracy_sweep(const whirl_rod_params *p, const double *sp, int count,
 
 /* ---- whirl continue --accuracy: folds and the branch (whirl/accuracy.h) ---- */
 
-typedef struct {
-  int n;
-  whirl_band *jac;
-  double *zero, *r, *col, *dtz;
-} fold_work;
-
-static void fold_work_free(fold_work *w)
-{
-  whirl_band_free(w->jac);
-  free(w->zero);
-  free(w->r);
-  free(w->col);
-  free(w->dtz);
-}
-
-static int fold_work_alloc(fold_work *w, whirl_rod *rod)
-{
-  const int n = whirl_rod_size(rod), bw = whirl_rod_bandwidth(rod);
-  *w = (fold_work){n, whirl_band_alloc(n, bw, bw), calloc((size_t)n, sizeof(double)),
-                   malloc((size_t)n * sizeof(double)), malloc((size_t)n * sizeof(double)),
-                   malloc((size_t)n * sizeof(double))};
-  return w->jac && w->zero && w->r && w->col && w->dtz;
-}
-
-/* dTz/dmu along the branch at the steady object's state (mu = ln Sp):
- * dy/dmu = -R_y^-1 dR/dmu (dR/dmu = Omega dR/dOmega, whirl_rod_rate_column
- * with dom = Omega), then grad Tz . dy/dmu + Omega dTz/dOmega. */
-static int dtz_dmu(whirl_steady *sd, fold_work *w, double *g)
-{
-  whirl_rod *rod = whirl_steady_rod(sd);
-  const double *y = whirl_steady_state(sd);
-  whirl_observables o;
-  whirl_steady_observables(sd, &o);
-  const double om = o.sp;
-  if (whirl_rod_jacobian(rod, om, 0, y, w->zero, w->jac) != 0 ||
-      whirl_band_factor(w->jac) != WHIRL_OK ||
-      whirl_rod_rate_column(rod, om, om, y, w->zero, w->r, w->col) != 0 ||
-      whirl_band_solve(w->jac, w->col) != WHIRL_OK) {
-    WHIRL_FAIL(WHIRL_ENUMERIC, "accuracy: the branch's tangent at Sp = %g is not defined", om);
-  }
-  double dom = 0;
-  whirl_rod_axial_torque(rod, om, y, w->zero, w->dtz, NULL, &dom);
-  double s = dom * om;
-  for (int i = 0; i < w->n; i++) {
-    s -= w->dtz[i] * w->col[i];
-  }
-  *g = s;
-  return isfinite(s) ? WHIRL_OK : whirl_error_set(WHIRL_ENUMERIC, "accuracy: dTz/dSp at Sp = %g is not finite", om);
-}
-
-/* The steady state at mu and dTz/dmu there. */
-static int g_at(whirl_steady *sd, fold_work *w, double mu, double *g)
+/* Tz along the branch at mu = ln Sp (the steady state there, from the
+ * current one). */
+static int tz_at(whirl_steady *sd, double mu, double *tz)
 {
   const int st = whirl_steady_goto(sd, exp(mu));
-  return st != WHIRL_OK ? st : dtz_dmu(sd, w, g);
+  if (st == WHIRL_OK) {
+    whirl_observables o;
+    whirl_steady_observables(sd, &o);
+    *tz = o.tz;
+  }
+  return st;
+}
+
+/* dTz/dmu along the branch at mu, from the values of Tz at mu +- h, mu +-
+ * 2h (fourth order: truncation h^4 Tz^(5)/30 ~ 1e-12 Tz at h = 2e-3).  Not
+ * from the tangent dy/dmu = -R_y^-1 dR/dmu: the solve's error grows like
+ * eps cond(R_y) ~ eps N^4 and, with the two terms of dTz/dmu cancelling at
+ * the fold, moved the fold's Sp by 1.6e-4 at N = 3200 (measured); the
+ * values of Tz are accurate to ~1e-11 at every N, so the root moves by
+ * ~1.5e-11 Tz / (h Tz'') ~ 1e-8 in mu. */
+#define FOLD_H 2e-3
+static int g_at(whirl_steady *sd, double mu, double *g)
+{
+  double t[4];
+  const double off[4] = {2, 1, -1, -2};
+  for (int k = 0; k < 4; k++) {
+    const int st = tz_at(sd, mu + off[k] * FOLD_H, &t[k]);
+    if (st != WHIRL_OK) {
+      return st;
+    }
+  }
+  *g = (8 * (t[1] - t[2]) - (t[0] - t[3])) / (12 * FOLD_H);
+  return WHIRL_OK;
 }
 
 int whirl_accuracy_fold(whirl_steady *sd, double sp_guess, whirl_observables *obs)
@@ -250,16 +227,11 @@ int whirl_accuracy_fold(whirl_steady *sd, double sp_guess, whirl_observables *ob
   if (!(sp_guess > 0 && isfinite(sp_guess))) {
     WHIRL_FAIL(WHIRL_EINVAL, "accuracy: fold guess Sp = %g", sp_guess);
   }
-  fold_work w;
-  if (!fold_work_alloc(&w, whirl_steady_rod(sd))) {
-    fold_work_free(&w);
-    WHIRL_FAIL(WHIRL_ENOMEM, "accuracy: no memory for the fold");
-  }
   const double mu0 = log(sp_guess);
   double a = mu0, b = mu0 + 1e-3, ga = 0, gb = 0;
-  int st = g_at(sd, &w, a, &ga);
+  int st = g_at(sd, a, &ga);
   if (st == WHIRL_OK) {
-    st = g_at(sd, &w, b, &gb);
+    st = g_at(sd, b, &gb);
   }
   /* secant steps (at most 0.05 in mu each, within ln 2 of the guess) until
    * a sign change brackets the root */
@@ -273,7 +245,7 @@ int whirl_accuracy_fold(whirl_steady *sd, double sp_guess, whirl_observables *ob
     a = b;
     ga = gb;
     b = c;
-    st = g_at(sd, &w, b, &gb);
+    st = g_at(sd, b, &gb);
   }
   /* Illinois on [a, b] (in either order) */
   double m = gb == 0 ? b : a;
@@ -282,7 +254,7 @@ int whirl_accuracy_fold(whirl_steady *sd, double sp_guess, whirl_observables *ob
     for (int it = 0; it < 60 && st == WHIRL_OK; it++) {
       m = (a * gb - b * ga) / (gb - ga);
       double gm = 0;
-      if ((st = g_at(sd, &w, m, &gm)) != WHIRL_OK || gm == 0 ||
+      if ((st = g_at(sd, m, &gm)) != WHIRL_OK || gm == 0 ||
           fabs(b - a) <= 1e-11 * fmax(1, fabs(m))) {
         break;
       }
@@ -309,7 +281,6 @@ int whirl_accuracy_fold(whirl_steady *sd, double sp_guess, whirl_observables *ob
   if (st == WHIRL_OK) {
     whirl_steady_observables(sd, obs);
   }
-  fold_work_free(&w);
   return st;
 }
 
