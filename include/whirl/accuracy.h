@@ -38,6 +38,26 @@ void whirl_accuracy_estimate(const whirl_observables *o1, const whirl_observable
                              const whirl_observables *o3, whirl_observables *best,
                              double err[WHIRL_ACCURACY_NOBS]);
 
+/* The same from four resolutions N/8, N/4, N/2, N (o[0..3]), which also
+ * checks the remainder: with the Richardson values Ra, Rb, Rc of the three
+ * consecutive pairs, e1 = Rb - Ra, e2 = Rc - Rb and q = log2(e1/e2):
+ *   - leading order 1.5 <= p <= 2.5 (from the last three) and 2 <= q <= 5:
+ *     the remainder is asymptotic, best Rc, estimate |e2|/3 (as above);
+ *     q > 5: the coarsest resolution is not yet asymptotic and e2 is not
+ *     confirmed (measured: |e2| 0.97 times the actual error, delta at Sp
+ *     5509, N = 25 .. 200): best Rc, estimate |f4 - f3|/3, the size of the
+ *     N^-2 term at N, which bounds the remainder in the asymptotic range;
+ *     otherwise (e1, e2 of opposite signs or q < 2: the remainder is a
+ *     mixture of terms, and |e2|/3 alone was measured to be 7 times below
+ *     the actual error along a branch, docs/model.md): best Rc, estimate
+ *     max(|e1|, |e2|);
+ *   - otherwise best f4, estimate |f4 - f3|.
+ * To each estimate WHIRL_ACCURACY_ROUNDING |best| is added: the solutions'
+ * own rounding (Newton converges at the residual's rounding floor). */
+#define WHIRL_ACCURACY_ROUNDING 1e-11
+void whirl_accuracy_estimate4(const whirl_observables o[4], whirl_observables *best,
+                              double err[WHIRL_ACCURACY_NOBS]);
+
 /* Sweep: steady states of the rod p (p->segments ignored) at the count
  * values sp[] (walked in order, whirl_steady_goto), at N = n_start, 2
  * n_start, 4 n_start, ... until every point's every relative error estimate

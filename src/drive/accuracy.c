@@ -57,6 +57,40 @@ void whirl_accuracy_estimate(const whirl_observables *o1, const whirl_observable
   *best = (whirl_observables){o3->sp, v[0], v[1], v[2], v[3], v[4]};
 }
 
+/* One observable from four resolutions N/8 .. N: the best value and its
+ * absolute error estimate (whirl/accuracy.h, whirl_accuracy_estimate4). */
+static double estimate4(double f1, double f2, double f3, double f4, double *best)
+{
+  const double d1 = f2 - f1, d2 = f3 - f2, d3 = f4 - f3;
+  double e = 0;
+  if (d2 != 0 && d3 != 0 && d2 / d3 > 0 && log2(d2 / d3) >= 1.5 && log2(d2 / d3) <= 2.5) {
+    const double ra = f2 + d1 / 3, rb = f3 + d2 / 3, rc = f4 + d3 / 3;
+    const double e1 = rb - ra, e2 = rc - rb;
+    const double q = e1 != 0 && e2 != 0 && e1 / e2 > 0 ? log2(e1 / e2) : -1;
+    *best = rc;
+    e = q >= 2 && q <= 5 ? fabs(e2) / 3 : q > 5 ? fabs(d3) / 3 : fmax(fabs(e1), fabs(e2));
+  } else {
+    *best = f4;
+    e = fabs(d3);
+  }
+  /* the solutions' own rounding (Newton at its floor): measured ~1e-11 */
+  return e + WHIRL_ACCURACY_ROUNDING * fabs(*best);
+}
+
+void whirl_accuracy_estimate4(const whirl_observables o[4], whirl_observables *best,
+                              double err[WHIRL_ACCURACY_NOBS])
+{
+  double a[4][WHIRL_ACCURACY_NOBS], v[WHIRL_ACCURACY_NOBS];
+  for (int k = 0; k < 4; k++) {
+    unpack(&o[k], a[k]);
+  }
+  for (int j = 0; j < WHIRL_ACCURACY_NOBS; j++) {
+    const double e = estimate4(a[0][j], a[1][j], a[2][j], a[3][j], &v[j]);
+    err[j] = e / fmax(fabs(v[j]), floors[j]);
+  }
+  *best = (whirl_observables){o[3].sp, v[0], v[1], v[2], v[3], v[4]};
+}
+
 /* The sweep at N segments into obs[count] (and the states, if st). */
 static int sweep(const whirl_rod_params *p0, int n, const double *sp, int count,
                  whirl_observables *obs, whirl_states *sts)
@@ -443,17 +477,17 @@ int whirl_accuracy_branch(const whirl_rod_params *p, double sp0, double sp1, dou
     }
     prev = t[k].fold ? prev : t[k].sp;
   }
-  whirl_observables *lv[3];
-  for (int j = 0; j < 3; j++) {
+  whirl_observables *lv[4];
+  for (int j = 0; j < 4; j++) {
     lv[j] = malloc((size_t)(m > 0 ? m : 1) * sizeof *lv[j]);
   }
   whirl_accuracy_row *rw = calloc((size_t)(m > 0 ? m : 1), sizeof *rw);
   double *ys = NULL;
-  if (lv[0] == NULL || lv[1] == NULL || lv[2] == NULL || rw == NULL) {
+  if (lv[0] == NULL || lv[1] == NULL || lv[2] == NULL || lv[3] == NULL || rw == NULL) {
     st = whirl_error_set(WHIRL_ENOMEM, "accuracy: no memory for %d rows", m);
   } else {
     for (int k = 0; k < m; k++) {
-      lv[2][k] = t[k].obs;
+      lv[3][k] = t[k].obs;
       rw[k].fold = t[k].fold;
     }
     st = WHIRL_ENUMERIC;
@@ -464,9 +498,10 @@ int whirl_accuracy_branch(const whirl_rod_params *p, double sp0, double sp1, dou
     whirl_observables *tmp = lv[0];
     lv[0] = lv[1];
     lv[1] = lv[2];
-    lv[2] = tmp;
+    lv[2] = lv[3];
+    lv[3] = tmp;
     whirl_steady *sd = NULL;
-    const int s1 = walk(p, n, t, m, lv[2], &ys, &sd);
+    const int s1 = walk(p, n, t, m, lv[3], &ys, &sd);
     if (s1 == WHIRL_ENOMEM) {
       st = s1;
       break;
@@ -479,20 +514,25 @@ int whirl_accuracy_branch(const whirl_rod_params *p, double sp0, double sp1, dou
     }
     for (int k = 0; k < m; k++) {
       if (t[k].fold) {
-        t[k].sp = lv[2][k].sp; /* the next resolution starts from here */
+        t[k].sp = lv[3][k].sp; /* the next resolution starts from here */
       }
     }
-    if (++have < 3) {
+    if (++have < 4) {
       whirl_steady_free(sd);
       continue;
     }
-    have = 3;
+    have = 4;
     worst = 0;
     for (int k = 0; k < m; k++) {
-      double bsp;
-      whirl_accuracy_estimate(&lv[0][k], &lv[1][k], &lv[2][k], &rw[k].best, rw[k].err);
-      rw[k].err_sp = estimate(lv[0][k].sp, lv[1][k].sp, lv[2][k].sp, &bsp) / bsp;
-      rw[k].best.sp = bsp;
+      const whirl_observables o4[4] = {lv[0][k], lv[1][k], lv[2][k], lv[3][k]};
+      whirl_accuracy_estimate4(o4, &rw[k].best, rw[k].err);
+      if (rw[k].fold) {
+        double bsp;
+        rw[k].err_sp = estimate4(o4[0].sp, o4[1].sp, o4[2].sp, o4[3].sp, &bsp) / bsp;
+        rw[k].best.sp = bsp;
+      } else {
+        rw[k].err_sp = 0; /* the point's Sp is given */
+      }
       for (int j = 0; j <= WHIRL_ACCURACY_NOBS; j++) {
         const double e = j < WHIRL_ACCURACY_NOBS ? rw[k].err[j] : rw[k].err_sp;
         if (!(e <= worst)) {
@@ -510,9 +550,9 @@ int whirl_accuracy_branch(const whirl_rod_params *p, double sp0, double sp1, dou
     whirl_steady_free(sd);
   }
   if (!done && st != WHIRL_ENOMEM) {
-    if (have < 3) {
+    if (have < 4) {
       st = whirl_error_set(WHIRL_ENUMERIC,
-                           "accuracy: fewer than three resolutions up to N = %d converged (%s)",
+                           "accuracy: fewer than four resolutions up to N = %d converged (%s)",
                            n_max, why);
     } else {
       st = whirl_error_set(WHIRL_ENUMERIC,
@@ -525,6 +565,7 @@ int whirl_accuracy_branch(const whirl_rod_params *p, double sp0, double sp1, dou
   free(lv[0]);
   free(lv[1]);
   free(lv[2]);
+  free(lv[3]);
   free(ys);
   free(t);
   if (st != WHIRL_OK) {
