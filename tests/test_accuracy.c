@@ -13,6 +13,7 @@
 
 #include "check.h"
 #include "whirl/accuracy.h"
+#include "whirl/continuation.h"
 #include "whirl/error.h"
 #include "whirl/linear.h"
 #include "whirl/params.h"
@@ -173,11 +174,213 @@ TEST(large_tilt_power_balance_and_honest_estimates)
   }
 }
 
+/* ---- whirl continue --accuracy (whirl_accuracy_branch) ---- */
+
+static double scale_of(double v, int j)
+{
+  return j == 4 ? fmax(fabs(v), WHIRL_ACCURACY_DTHETA_FLOOR) : fabs(v);
+}
+
+struct fold_ctx {
+  whirl_observables *f;
+  int *n;
+};
+
+static int collect_folds(void *ctx, const whirl_branch_point *pt)
+{
+  struct fold_ctx *fc = ctx;
+  if (pt->fold && *fc->n < 4) {
+    fc->f[(*fc->n)++] = pt->obs;
+  }
+  return 0;
+}
+
+/* Two independent fold finders on the same rod: whirl_continue's (the zero
+ * of dTz/ds = grad Tz . tangent on the arclength, Illinois) and
+ * whirl_accuracy_fold's (the zero of dTz/dln Sp from values of Tz at fixed
+ * Sp, secant and Illinois). */
+TEST(fold_finder_matches_the_continuation)
+{
+  whirl_rod_params p = rod_params(15, 1);
+  whirl_observables cf[4];
+  int nf = 0;
+  struct fold_ctx fc = {cf, &nf};
+  CHECK(whirl_continue(&p, 1, 1e3, collect_folds, &fc, NULL) == WHIRL_OK, "%s",
+        whirl_error_message());
+  CHECK(nf == 2, "folds %d", nf);
+  whirl_steady *sd = whirl_steady_alloc(&p);
+  for (int k = 0; k < nf && k < 2; k++) {
+    whirl_observables o;
+    /* a guess 3 % off: the secant has to find its way */
+    CHECK(whirl_accuracy_fold(sd, cf[k].sp * 1.03, &o) == WHIRL_OK, "%s", whirl_error_message());
+    printf("  fold %d: continuation Sp %.10g Tz %.10g, fixed-Sp finder Sp %.10g Tz %.10g\n", k,
+           cf[k].sp, cf[k].tz, o.sp, o.tz);
+    /* both converge to ~1e-10 in ln Sp; dTz/dln Sp from values of Tz is good
+     * to ~1e-8 relative in Sp (the Tz values' rounding over h = 2e-3) */
+    CHECK_CLOSE(o.sp, cf[k].sp, 1e-7, 0);
+    /* Tz is stationary there: second order in the Sp difference */
+    CHECK_CLOSE(o.tz, cf[k].tz, 1e-10, 0);
+  }
+  whirl_observables o;
+  /* no fold within a factor 2 of Sp 300 */
+  CHECK(whirl_accuracy_fold(sd, 300, &o) == WHIRL_ENOTFOUND, "a fold where there is none");
+  whirl_error_clear();
+  whirl_steady_free(sd);
+}
+
+
+/* psi = 0.1 deg, no twist: the rod's branch tends to the linear model's
+ * (O(psi^2) = 3e-6 relative), whose points are closed forms and whose folds
+ * are found by Brent on the analytic dTz/dSp (whirl_linear_folds): points
+ * and folds against it, each within its own estimate plus the model
+ * difference. */
+TEST(branch_against_the_linear_model)
+{
+  const double rel = 1e-4;
+  const whirl_rod_params p = rod_params(0.1, 0);
+  whirl_accuracy_row *rows = NULL;
+  int count = 0, n = 0, nfold = 0;
+  CHECK(whirl_accuracy_branch(&p, 5, 200, rel, 25, 6400, 0, &rows, &count, &n, NULL, NULL, 0) ==
+            WHIRL_OK,
+        "%s", whirl_error_message());
+  whirl_observables lf[4];
+  int nl = 0;
+  CHECK(whirl_linear_folds(p.psi, 0, ratio, 5, 200, lf, 4, &nl) == WHIRL_OK && nl == 2,
+        "linear folds %d", nl);
+  double worst = 0;
+  for (int k = 0; k < count; k++) {
+    const whirl_accuracy_row *r = &rows[k];
+    whirl_observables lin;
+    if (r->fold) {
+      CHECK(nfold < nl, "more folds than the linear model");
+      lin = lf[nfold < nl ? nfold : 0];
+      nfold++;
+      const double a = fabs(r->best.sp / lin.sp - 1);
+      printf("  fold Sp %.10g linear %.10g actual %.2e estimated %.2e (N %d)\n", r->best.sp,
+             lin.sp, a, r->err_sp, n);
+      /* the estimate, plus the model's O(psi^2) = 3e-6 */
+      CHECK(a <= r->err_sp + 3e-6, "fold Sp %g against %g", r->best.sp, lin.sp);
+      CHECK(r->stable == 0, "a fold is marginal");
+    } else {
+      CHECK(whirl_linear_point(r->best.sp, p.psi, 0, ratio, &lin) == WHIRL_OK, "linear");
+      CHECK(r->err_sp == 0, "a point's Sp is given");
+    }
+    for (int j = 0; j < 5; j++) {
+      const double l = get(&lin, j), b = get(&r->best, j);
+      const double a = fabs(b - l) / scale_of(l, j);
+      worst = fmax(worst, a / (r->err[j] + 3e-6));
+      if (r->fold) {
+        printf("    obs %d best %.10g linear %.10g actual %.2e estimated %.2e\n", j, b, l, a,
+               r->err[j]);
+      }
+      CHECK(r->err[j] <= rel, "estimate %g above REL", r->err[j]);
+      /* same margin: REL-level estimate, 3e-6 for the model */
+      CHECK(a <= r->err[j] + 3e-6, "Sp %g obs %d: %g against linear %g (estimated %g)",
+            r->best.sp, j, b, l, r->err[j]);
+    }
+  }
+  printf("  %d rows (N %d); worst actual / (estimate + 3e-6) = %.2f\n", count, n, worst);
+  CHECK(nfold == 2, "folds %d", nfold);
+  free(rows);
+}
+
+/* psi = 75 deg, no twist, up to Sp = 1e5: Tz Sp against the dissipation
+ * integrated from the shapes (at the row's Sp, N/2 and N, extrapolated),
+ * for the folds and every 8th point. */
+static void power_balance_rows(double sp0, double sp1, double rel)
+{
+  const whirl_rod_params p = rod_params(75, 0);
+  whirl_accuracy_row *rows = NULL;
+  int count = 0, n = 0;
+  CHECK(whirl_accuracy_branch(&p, sp0, sp1, rel, 25, 6400, 0, &rows, &count, &n, NULL, NULL, 0) ==
+            WHIRL_OK,
+        "%s", whirl_error_message());
+  for (int k = 0; k < count; k++) {
+    const whirl_accuracy_row *r = &rows[k];
+    if (!r->fold && k % 8 != 0 && k != count - 1) {
+      continue;
+    }
+    double d[3];
+    for (int h = 0; h < 3; h++) {
+      whirl_rod_params q = p;
+      q.segments = n >> (2 - h);
+      whirl_steady *sd = whirl_steady_alloc(&q);
+      CHECK(whirl_steady_goto(sd, r->best.sp) == WHIRL_OK, "%s", whirl_error_message());
+      d[h] = dissipation(&q, sd, r->best.sp);
+      whirl_steady_free(sd);
+    }
+    /* the quadrature (second order) extrapolated from N/2, N; its error
+     * taken as |R1 - R2| of the two extrapolations, not /3: the margin
+     * covers a remainder of mixed orders (the three-level /3 was measured
+     * to fall up to 7 times short, docs/model.md) */
+    const double r1 = d[1] + (d[1] - d[0]) / 3, dx = d[2] + (d[2] - d[1]) / 3;
+    const double ed = fabs(r1 - dx) / fabs(dx);
+    const double a = fabs(r->best.tz * r->best.sp / dx - 1);
+    printf("  %s Sp %.8g: Tz Sp / dissipation - 1 = %.2e; err_Tz %.2e err_Sp %.2e quadrature "
+           "%.2e (N %d)\n",
+           r->fold ? "fold " : "point", r->best.sp, a, r->err[1], r->err_sp, ed, n);
+    CHECK(r->err[1] <= rel && r->err_sp <= rel, "estimates above REL");
+    /* Tz's estimate, plus the quadrature's, plus Sp's at a fold (Tz Sp is
+     * compared at the printed Sp) */
+    CHECK(a <= r->err[1] + r->err_sp + ed, "Sp %g: power balance %g", r->best.sp, a);
+  }
+  free(rows);
+}
+
+TEST(branch_power_balance_at_large_tilt)
+{
+  power_balance_rows(15, 100, 1e-3); /* both folds (21.6 and 89.0 at 75 deg) */
+  power_balance_rows(5e4, 1e5, 1e-3);
+}
+
+/* The estimates of a loose request against the values of a tight one (same
+ * trace, the same rows): the actual error within the estimate plus the
+ * reference's own. */
+TEST(branch_estimates_are_honest)
+{
+  const whirl_rod_params p = rod_params(15, 1);
+  whirl_accuracy_row *a = NULL, *b = NULL;
+  int ca = 0, cb = 0, na = 0, nb = 0;
+  CHECK(whirl_accuracy_branch(&p, 1, 1e3, 1e-2, 25, 6400, 0, &a, &ca, &na, NULL, NULL, 0) ==
+            WHIRL_OK,
+        "%s", whirl_error_message());
+  CHECK(whirl_accuracy_branch(&p, 1, 1e3, 1e-6, 25, 6400, 0, &b, &cb, &nb, NULL, NULL, 0) ==
+            WHIRL_OK,
+        "%s", whirl_error_message());
+  CHECK(ca == cb, "rows %d and %d", ca, cb);
+  double worst = 0, worst_sp = 0;
+  for (int k = 0; k < ca && k < cb; k++) {
+    CHECK(a[k].fold == b[k].fold, "row %d", k);
+    for (int j = 0; j < 5; j++) {
+      const double r = get(&b[k].best, j);
+      const double act = fabs(get(&a[k].best, j) - r) / scale_of(r, j);
+      worst = fmax(worst, act / a[k].err[j]);
+      CHECK(act <= a[k].err[j] + b[k].err[j], "Sp %g obs %d: actual %g > estimated %g",
+            b[k].best.sp, j, act, a[k].err[j]);
+    }
+    if (a[k].fold) {
+      const double act = fabs(a[k].best.sp / b[k].best.sp - 1);
+      worst_sp = fmax(worst_sp, act / a[k].err_sp);
+      printf("  fold: Sp %.10g (N %d, est %.2e) against %.10g (N %d): actual %.2e\n",
+             a[k].best.sp, na, a[k].err_sp, b[k].best.sp, nb, act);
+      CHECK(act <= a[k].err_sp + b[k].err_sp, "fold Sp");
+    }
+  }
+  printf("  %d rows, N %d against %d: worst actual/estimated %.2f (folds' Sp %.2f)\n", ca, na,
+         nb, worst, worst_sp);
+  free(a);
+  free(b);
+}
+
 int main(void)
 {
   ratio = whirl_drag_ratio_slender(100);
   RUN(small_tilt_against_the_linear_model);
   RUN(unreachable_accuracy_is_refused);
   RUN(large_tilt_power_balance_and_honest_estimates);
+  RUN(fold_finder_matches_the_continuation);
+  RUN(branch_against_the_linear_model);
+  RUN(branch_power_balance_at_large_tilt);
+  RUN(branch_estimates_are_honest);
   return CHECK_DONE();
 }
