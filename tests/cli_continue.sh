@@ -19,8 +19,32 @@ table | paste "$TMPD/rod" - | awk -F'\t' 'NR > 1 { for (i = 1; i <= 3; i++) { d 
 expect "linear branch" 0 $BIN continue --linear --sp 1:1e3
 table | awk -F'\t' 'NR > 1 && $1 > 20 && $1 < 60 && $7 == 1 { exit 1 }' && ok "linear: unstable between the folds" || bad "linear stable flag" "stable between folds"
 expect "continue with twist" 0 $BIN continue --psi 15 --segments 40 --sp 1:1e3 --folds
+# --accuracy: the folds at the N that meets REL, the error columns
+expect "accuracy folds" 0 $BIN continue --psi 15 --sp 1:1e3 --accuracy 1e-3 --folds
+if [ "$(table | head -n 1)" = "$(printf 'Sp\tFz\tTz\tTxy\tdelta\tdtheta\tstable\tsegments\terr_Fz\terr_Tz\terr_Txy\terr_delta\terr_dtheta\terr_Sp')" ]; then ok "accuracy header"; else bad "accuracy header" "$(table | head -n 1)"; fi
+[ "$(table | wc -l)" -eq 3 ] && ok "accuracy: two folds" || bad "accuracy: two folds" "$(table)"
+table | awk -F'\t' 'NR > 1 && (NF != 14 || $7 != 0 || $8 < 100) { exit 1 } NR > 1 { for (i = 9; i <= 14; i++) if ($i > 1e-3 || $i < 0) exit 1 }' \
+  && ok "accuracy: 14 columns, estimates <= REL, fold rows marginal" || bad "accuracy columns" "$(table)"
+grep_err "accuracy: segments on stderr" '^segments=[0-9]+$'
+# the folds with twist at psi 15 lie near Sp 14.2 and 49.7 (N = 100, docs/model.md)
+table | awk -F'\t' 'NR == 2 && ($1 < 14.1 || $1 > 14.3) { exit 1 } NR == 3 && ($1 < 49.5 || $1 > 49.9) { exit 1 }' \
+  && ok "accuracy: the folds where N = 100 puts them, to 1e-2" || bad "accuracy folds" "$(table)"
+expect "accuracy branch" 0 $BIN continue --psi 15 --sp 1:100 --accuracy 1e-2
+table | awk -F'\t' 'NR > 1 && $7 == 1 && $1 > 20 && $1 < 45 { exit 1 }' && ok "accuracy: unstable between the folds" || bad "accuracy stable" "stable between the folds"
+table | awk -F'\t' 'NR > 1 && $7 != 0 && $14 != 0 { exit 1 }' && ok "accuracy: points have err_Sp 0" || bad "accuracy err_Sp" "nonzero for a point"
+expect "accuracy -o" 0 $BIN continue --psi 15 --sp 10:20 --accuracy 1e-2 -o "$TMPD/acc.h5"
+[ -s "$TMPD/acc.h5" ] && [ -s "$TMPD/acc.xmf" ] && ok "accuracy -o writes the states" || bad "accuracy -o" "no file"
+for a in 0 -1e-3 1 abc 1e-3x nan; do
+  expect "--accuracy $a refused" 2 $BIN continue --psi 15 --sp 1:10 --accuracy "$a" -o "$TMPD/bad.h5"
+  [ "$(wc -l <"$ERR")" -eq 1 ] && ok "--accuracy $a: one line" || bad "--accuracy $a: one line" "$(cat "$ERR")"
+  [ ! -s "$OUT" ] && [ ! -e "$TMPD/bad.h5" ] && ok "--accuracy $a: nothing written" || bad "--accuracy $a" "output written"
+done
+expect "--accuracy with --segments" 2 $BIN continue --sp 1:10 --accuracy 1e-3 --segments 50
+[ "$(wc -l <"$ERR")" -eq 1 ] && grep -q -- "--segments" "$ERR" && ok "--accuracy with --segments: one line" || bad "--accuracy with --segments" "$(cat "$ERR")"
+expect "--accuracy with --linear" 2 $BIN continue --sp 1:10 --accuracy 1e-3 --linear
+[ "$(wc -l <"$ERR")" -eq 1 ] && ok "--accuracy with --linear: one line" || bad "--accuracy with --linear" "$(cat "$ERR")"
 expect "continue help" 0 $BIN continue --help
-for o in --psi --slenderness --drag-ratio --eccentricity --sp --segments --no-twist --linear --folds; do
+for o in --psi --slenderness --drag-ratio --eccentricity --sp --segments --no-twist --linear --folds --accuracy; do
   grep -q -- "^  $o" "$OUT" || bad "continue help lists $o" "missing"
 done
 expect "bad range" 2 $BIN continue --sp 10:1
