@@ -235,13 +235,17 @@ static int tz_at(whirl_steady *sd, double mu, double *tz)
 }
 
 /* dTz/dmu along the branch at mu, from the values of Tz at mu +- h, mu +-
- * 2h (fourth order: truncation h^4 Tz^(5)/30 ~ 1e-12 Tz at h = 2e-3).  Not
- * from the tangent dy/dmu = -R_y^-1 dR/dmu: the solve's error grows like
+ * 2h (fourth order: truncation h^4 Tz^(5)/30, a smooth bias of the fold's
+ * ln Sp by ~1e-9 at h = 1e-2, measured: 1.4e-9 against h = 2e-3 at N = 100).
+ * Not from the tangent dy/dmu = -R_y^-1 dR/dmu: the solve's error grows like
  * eps cond(R_y) ~ eps N^4 and, with the two terms of dTz/dmu cancelling at
- * the fold, moved the fold's Sp by 1.6e-4 at N = 3200 (measured); the
- * values of Tz are accurate to ~1e-11 at every N, so the root moves by
- * ~1.5e-11 Tz / (h Tz'') ~ 1e-8 in mu. */
-#define FOLD_H 2e-3
+ * the fold, moved the fold's Sp by 1.6e-4 at N = 3200 (measured).  The
+ * values of Tz carry the Newton solutions' rounding (~1e-11 relative, more
+ * at large N), which moves the root by ~1.5 (rounding) Tz / (h Tz''): with
+ * h = 2e-3 the lower fold's Sp (psi 15 deg, twist) was off its N^-2 series
+ * by 1.2e-7 at N = 3200, with h = 1e-2 by < 1e-9 (differences 1797, 449.3,
+ * 112.3, 28.08 (x 1e-6) from N = 100 to 3200: ratios 4.000). */
+#define FOLD_H 1e-2
 static int g_at(whirl_steady *sd, double mu, double *g)
 {
   double t[4];
