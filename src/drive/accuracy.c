@@ -437,6 +437,7 @@ int whirl_accuracy_branch(const whirl_rod_params *p, double sp0, double sp1, dou
 {
   *rows = NULL;
   *count = 0;
+  *segments = 0;
   if (states != NULL) {
     *states = NULL;
   }
