@@ -34,6 +34,9 @@ table | awk -F'\t' 'NR > 1 && $7 == 1 && $1 > 20 && $1 < 45 { exit 1 }' && ok "a
 table | awk -F'\t' 'NR > 1 && $7 != 0 && $14 != 0 { exit 1 }' && ok "accuracy: points have err_Sp 0" || bad "accuracy err_Sp" "nonzero for a point"
 expect "accuracy -o" 0 $BIN continue --psi 15 --sp 10:20 --accuracy 1e-2 -o "$TMPD/acc.h5"
 [ -s "$TMPD/acc.h5" ] && [ -s "$TMPD/acc.xmf" ] && ok "accuracy -o writes the states" || bad "accuracy -o" "no file"
+# near the cusp the coarse trace's folds may not exist at finer N: refused, not printed
+expect "accuracy: folds that vanish with N" 1 $BIN continue --psi 15 --no-twist --eccentricity 0.078 --sp 10:40 --accuracy 1e-3
+grep_err "accuracy: the folds change with N" 'has 2 folds but the points at N = 50 show 0 extrema'
 for a in 0 -1e-3 1 abc 1e-3x nan; do
   expect "--accuracy $a refused" 2 $BIN continue --psi 15 --sp 1:10 --accuracy "$a" -o "$TMPD/bad.h5"
   [ "$(wc -l <"$ERR")" -eq 1 ] && ok "--accuracy $a: one line" || bad "--accuracy $a: one line" "$(cat "$ERR")"

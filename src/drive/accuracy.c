@@ -497,7 +497,7 @@ int whirl_accuracy_branch(const whirl_rod_params *p, double sp0, double sp1, dou
     }
     st = WHIRL_ENUMERIC;
   }
-  int have = 1, done = 0, wi = 0, wj = 0, n = 2 * nt;
+  int have = 1, done = 0, stopped = 0, wi = 0, wj = 0, n = 2 * nt;
   double worst = 0;
   for (; n <= n_max && !done && st != WHIRL_ENOMEM; n *= 2) {
     whirl_observables *tmp = lv[0];
@@ -520,6 +520,35 @@ int whirl_accuracy_branch(const whirl_rod_params *p, double sp0, double sp1, dou
     for (int k = 0; k < m; k++) {
       if (t[k].fold) {
         t[k].sp = lv[3][k].sp; /* the next resolution starts from here */
+      }
+    }
+    /* the folds are those of the trace: check that the points at this N
+     * have as many extrema of Tz between them (a pair of folds may appear or
+     * vanish with N near a cusp) */
+    if (!folds_only) {
+      int changes = 0, nf = 0, sign = 0;
+      double last = NAN;
+      for (int k = 0; k < m; k++) {
+        if (t[k].fold) {
+          nf++;
+          continue;
+        }
+        const double tz = lv[3][k].tz;
+        if (!isnan(last) && tz != last) {
+          const int sg = tz > last ? 1 : -1;
+          changes += sign != 0 && sg != sign;
+          sign = sg;
+        }
+        last = tz;
+      }
+      if (changes != nf) {
+        whirl_steady_free(sd);
+        stopped = 1;
+        st = whirl_error_set(WHIRL_ENUMERIC,
+                             "accuracy: the trace at N = %d has %d folds but the points at N = %d show "
+                             "%d extrema of Tz (near a cusp: the folds change with N)",
+                             nt, nf, n, changes);
+        break;
       }
     }
     if (++have < 4) {
@@ -554,7 +583,7 @@ int whirl_accuracy_branch(const whirl_rod_params *p, double sp0, double sp1, dou
     }
     whirl_steady_free(sd);
   }
-  if (!done && st != WHIRL_ENOMEM) {
+  if (!done && st != WHIRL_ENOMEM && !stopped) {
     if (have < 4) {
       st = whirl_error_set(WHIRL_ENUMERIC,
                            "accuracy: fewer than four resolutions up to N = %d converged (%s)",
