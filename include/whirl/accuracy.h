@@ -88,13 +88,15 @@ int whirl_accuracy_sweep(const whirl_rod_params *p, const double *sp, int count,
  * (whirl_accuracy_fold, started from the fold of the resolution before).
  * If the trace's Sp ever decreases (a fold of the branch in Sp, which no
  * measured case has) the comparison at equal Sp is not defined there and
- * the call fails (WHIRL_ENUMERIC, the message names Sp).  Each row's
- * values at the last three resolutions give its best values and error
- * estimates as whirl_accuracy_estimate does; a fold's Sp is estimated the
+ * the call fails (WHIRL_ENUMERIC, the message names Sp).  At every N the
+ * points' Tz must have as many extrema as the trace has folds (near a cusp a
+ * pair of folds can vanish with N): otherwise WHIRL_ENUMERIC.  Each row's
+ * values at the last four resolutions give its best values and error
+ * estimates as whirl_accuracy_estimate4 does; a fold's Sp is estimated the
  * same way (err_sp).  N doubles until every row's every estimate is <= rel,
  * or fails past n_max (WHIRL_ENUMERIC, the message naming the worst row and
  * observable); a resolution at which a solve fails restarts the chain of
- * three above it.  The stability (under torque control) is that of the
+ * four above it.  The stability (under torque control) is that of the
  * finest N's state at the row's Sp; a fold's is 0. */
 typedef struct {
   whirl_observables best; /* best values (best.sp: the point's Sp, or the fold's best Sp) */
