@@ -368,7 +368,7 @@ static int walk(const whirl_rod_params *p0, int n, const target *t, int count,
   }
   const size_t size = (size_t)whirl_rod_size(whirl_steady_rod(sd));
   free(*ys);
-  if ((*ys = malloc((size_t)count * size * sizeof **ys)) == NULL) {
+  if ((*ys = malloc((size_t)(count > 0 ? count : 1) * size * sizeof **ys)) == NULL) {
     whirl_steady_free(sd);
     WHIRL_FAIL(WHIRL_ENOMEM, "accuracy: no memory for %d states (N = %d)", count, n);
   }
