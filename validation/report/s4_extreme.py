@@ -127,10 +127,14 @@ def cases():
     # the N = 100 discretisation (1e-4)
     out.append(("delta_o 1.5 L", ["steady", "--no-twist", "--eccentricity", "1.5", "--psi", "1", "--sp", "0.01:0.1:3"],
                 linear_limit(["linear", "--eccentricity", "1.5", "--psi", "1", "--sp", "0.01:0.1:3"], "Fz", 2e-3)))
+    # the drag ratio amplifies the geometric correction to the linear model: at Sp 1e3, drag ratio 100,
+    # N 400 the rod's Fz is 4.4e-3 off the linear model at psi 1 deg and 1.1e-3 at 0.5 deg (a psi^2 law),
+    # so psi 0.25 deg: ~3e-4 from the tilt and 2.8e-4 from N = 200 (against 400); tolerance 1e-3
     for r_ in (0.01, 100):
-        out.append(("drag ratio %g" % r_, ["steady", "--no-twist", "--psi", "1", "--drag-ratio", "%g" % r_,
+        out.append(("drag ratio %g" % r_, ["steady", "--no-twist", "--psi", "0.25", "--drag-ratio", "%g" % r_,
                                             "--sp", "0.1:1e3:9", "--segments", "200"],
-                    linear_limit(["linear", "--psi", "1", "--drag-ratio", "%g" % r_, "--sp", "0.1:1e3:9"], "Fz", 3e-3)))
+                    linear_limit(["linear", "--psi", "0.25", "--drag-ratio", "%g" % r_, "--sp", "0.1:1e3:9"], "Fz",
+                                 1e-3)))
     if QUICK:
         return out
     out.append(("Sp 1e6 with twist, psi 15", ["steady", "--psi", "15"] + S + ["--sp", "1e4:1e6:9", "--segments", "200"],
