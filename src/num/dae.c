@@ -36,9 +36,196 @@ struct whirl_dae {
   N_Vector y, yp, id, atol;
   SUNMatrix a;
   SUNLinearSolver ls;
-  whirl_band *jac; /* the caller's Jacobian, copied into a */
+  whirl_band *jac;    /* the caller's Jacobian, copied into a */
   whirl_bordered *bd; /* the bordered form: a's content */
 };
+
+/* ---- IDA's vector arithmetic ------------------------------------------- */
+
+/* Debian's SUNDIALS builds its serial N_Vector without optimisation (its
+ * loops keep the index on the stack: N_VLinearSum ~21 instructions an
+ * element), and those loops were half of a run's instructions.  The ops IDA
+ * calls in its steps are replaced here, in every vector's table (IDA's own
+ * vectors are clones of y and copy it), by plain loops the compiler
+ * optimises; the data stay serial N_Vectors.  Same arithmetic, element by
+ * element, as the serial ops (the linear combinations in one pass where
+ * SUNDIALS' fallback chains N_VScale and N_VLinearSum: the same sums in the
+ * same order, so to the bit). */
+#define VD(v) NV_DATA_S(v)
+#define VN(v) NV_LENGTH_S(v)
+/* z[j] = expr(j) for j < n, by pairs with both loads before both stores so
+ * that GCC's -O2 vectorises them (its "very cheap" model does not version
+ * loops for aliasing; z may be x or y, never a shifted overlap). */
+#define ELEMENTWISE(n, z, expr)        \
+  do {                                 \
+    const sunindextype n_ = (n);       \
+    sunindextype i_ = 0;               \
+    for (; i_ + 2 <= n_; i_ += 2) {    \
+      realtype r0_, r1_;               \
+      {                                \
+        const sunindextype j = i_;     \
+        r0_ = (expr);                  \
+      }                                \
+      {                                \
+        const sunindextype j = i_ + 1; \
+        r1_ = (expr);                  \
+      }                                \
+      (z)[i_] = r0_;                   \
+      (z)[i_ + 1] = r1_;               \
+    }                                  \
+    for (; i_ < n_; i_++) {            \
+      const sunindextype j = i_;       \
+      (z)[j] = (expr);                 \
+    }                                  \
+  } while (0)
+
+static void v_linearsum(realtype a, N_Vector x, realtype b, N_Vector y, N_Vector z)
+{
+  const realtype *xd = VD(x), *yd = VD(y);
+  realtype *zd = VD(z);
+  const sunindextype n = VN(x);
+  if (b == 1 && z == y) { /* y += a x, IDA's commonest */
+    ELEMENTWISE(n, zd, zd[j] + a * xd[j]);
+    return;
+  }
+  if (a == 1 && b == 1) {
+    ELEMENTWISE(n, zd, xd[j] + yd[j]);
+  } else if (a == 1 && b == -1) {
+    ELEMENTWISE(n, zd, xd[j] - yd[j]);
+  } else if (a == -1 && b == 1) {
+    ELEMENTWISE(n, zd, yd[j] - xd[j]);
+  } else if (a == b && a != 1 && a != -1) { /* the serial op's c (x + y) */
+    ELEMENTWISE(n, zd, a * (xd[j] + yd[j]));
+  } else if (a == -b && a != 1 && a != -1) { /* and c (x - y) */
+    ELEMENTWISE(n, zd, a * (xd[j] - yd[j]));
+  } else {
+    ELEMENTWISE(n, zd, a * xd[j] + b * yd[j]);
+  }
+}
+
+static void v_const(realtype c, N_Vector z)
+{
+  realtype *zd = VD(z);
+  ELEMENTWISE(VN(z), zd, ((void)j, c));
+}
+
+static void v_scale(realtype c, N_Vector x, N_Vector z)
+{
+  const realtype *xd = VD(x);
+  realtype *zd = VD(z);
+  ELEMENTWISE(VN(x), zd, c * xd[j]);
+}
+
+static void v_abs(N_Vector x, N_Vector z)
+{
+  const realtype *xd = VD(x);
+  realtype *zd = VD(z);
+  ELEMENTWISE(VN(x), zd, fabs(xd[j]));
+}
+
+static void v_inv(N_Vector x, N_Vector z)
+{
+  const realtype *xd = VD(x);
+  realtype *zd = VD(z);
+  ELEMENTWISE(VN(x), zd, 1 / xd[j]);
+}
+
+static void v_prod(N_Vector x, N_Vector y, N_Vector z)
+{
+  const realtype *xd = VD(x), *yd = VD(y);
+  realtype *zd = VD(z);
+  ELEMENTWISE(VN(x), zd, xd[j] * yd[j]);
+}
+
+static realtype v_wsqrsum(N_Vector x, N_Vector w)
+{
+  const realtype *xd = VD(x), *wd = VD(w);
+  realtype sum = 0;
+  for (sunindextype i = 0, n = VN(x); i < n; i++) {
+    const realtype p = xd[i] * wd[i];
+    sum += p * p;
+  }
+  return sum;
+}
+
+static realtype v_wsqrsummask(N_Vector x, N_Vector w, N_Vector id)
+{
+  const realtype *xd = VD(x), *wd = VD(w), *idd = VD(id);
+  realtype sum = 0;
+  for (sunindextype i = 0, n = VN(x); i < n; i++) {
+    if (idd[i] > 0) {
+      const realtype p = xd[i] * wd[i];
+      sum += p * p;
+    }
+  }
+  return sum;
+}
+
+static realtype v_wrmsnorm(N_Vector x, N_Vector w)
+{
+  return sqrt(v_wsqrsum(x, w) / (realtype)VN(x));
+}
+
+static realtype v_wrmsnormmask(N_Vector x, N_Vector w, N_Vector id)
+{
+  return sqrt(v_wsqrsummask(x, w, id) / (realtype)VN(x));
+}
+
+/* z = sum_k c_k x_k, as SUNDIALS' fallback: z = c_0 x_0, then z += c_k x_k
+ * (N_VLinearSum(c_k, x_k, 1, z, z)), k ascending, element by element. */
+static int v_linearcombination(int nv, realtype *c, N_Vector *x, N_Vector z)
+{
+  realtype *zd = VD(z);
+  const sunindextype n = VN(z);
+  if (nv < 1) {
+    return -1;
+  }
+  if (x[0] != z || c[0] != 1) {
+    v_scale(c[0], x[0], z);
+  }
+  for (int k = 1; k < nv; k++) {
+    const realtype *xd = VD(x[k]);
+    const realtype ck = c[k];
+    ELEMENTWISE(n, zd, ck * xd[j] + zd[j]);
+  }
+  return 0;
+}
+
+/* z_k = a x + y_k, k < nv (SUNDIALS' fallback: N_VLinearSum(a, x, 1, y_k, z_k)). */
+static int v_scaleaddmulti(int nv, realtype *a, N_Vector x, N_Vector *y, N_Vector *z)
+{
+  for (int k = 0; k < nv; k++) {
+    v_linearsum(a[k], x, 1, y[k], z[k]);
+  }
+  return 0;
+}
+
+static int v_linearsumvectorarray(int nv, realtype a, N_Vector *x, realtype b, N_Vector *y,
+                                  N_Vector *z)
+{
+  for (int k = 0; k < nv; k++) {
+    v_linearsum(a, x[k], b, y[k], z[k]);
+  }
+  return 0;
+}
+
+/* whirl's loops into v's table (and thereby into every clone of v). */
+static void fast_ops(N_Vector v)
+{
+  v->ops->nvlinearsum = v_linearsum;
+  v->ops->nvconst = v_const;
+  v->ops->nvscale = v_scale;
+  v->ops->nvabs = v_abs;
+  v->ops->nvinv = v_inv;
+  v->ops->nvprod = v_prod;
+  v->ops->nvwrmsnorm = v_wrmsnorm;
+  v->ops->nvwrmsnormmask = v_wrmsnormmask;
+  v->ops->nvwsqrsumlocal = v_wsqrsum;
+  v->ops->nvwsqrsummasklocal = v_wsqrsummask;
+  v->ops->nvlinearcombination = v_linearcombination;
+  v->ops->nvscaleaddmulti = v_scaleaddmulti;
+  v->ops->nvlinearsumvectorarray = v_linearsumvectorarray;
+}
 
 /* ---- the bordered matrix and its solver -------------------------------- */
 
@@ -218,12 +405,15 @@ whirl_dae *whirl_dae_alloc(const whirl_dae_problem *p, double t0, const double *
   d->a = whirl_matrix(d, d->sun);
   d->ida = IDACreate(d->sun);
   d->ls = whirl_solver(d->sun);
-  if (!d->y || !d->yp || !d->id || !d->atol || !d->a || (!d->jac && !d->bd) || !d->ida ||
-      !d->ls) {
+  if (!d->y || !d->yp || !d->id || !d->atol || !d->a || (!d->jac && !d->bd) || !d->ida || !d->ls) {
     whirl_dae_free(d);
     whirl_error_set(WHIRL_ENOMEM, "IDA: no memory for %d unknowns", p->n);
     return NULL;
   }
+  fast_ops(d->y);
+  fast_ops(d->yp);
+  fast_ops(d->id);
+  fast_ops(d->atol);
   memcpy(N_VGetArrayPointer(d->y), y0, (size_t)n * sizeof *y0);
   memcpy(N_VGetArrayPointer(d->yp), yp0, (size_t)n * sizeof *yp0);
   memcpy(N_VGetArrayPointer(d->id), p->id, (size_t)n * sizeof *p->id);
@@ -274,9 +464,9 @@ static int failure(whirl_dae *d, int flag)
   IDAGetLastStep(d->ida, &h);
   IDAGetCurrentTime(d->ida, &tc);
   flag_name(flag, fname, sizeof fname);
-  const char *why = flag == IDA_ERR_FAIL      ? "the local error test failed repeatedly"
-                    : flag == IDA_CONV_FAIL   ? "Newton's iteration failed to converge repeatedly"
-                    : flag == IDA_REP_RES_ERR ? "the residual was not finite, repeatedly"
+  const char *why = flag == IDA_ERR_FAIL        ? "the local error test failed repeatedly"
+                    : flag == IDA_CONV_FAIL     ? "Newton's iteration failed to converge repeatedly"
+                    : flag == IDA_REP_RES_ERR   ? "the residual was not finite, repeatedly"
                     : flag == IDA_TOO_MUCH_WORK ? "too many steps"
                                                 : fname;
   char where[320] = "";
@@ -321,8 +511,8 @@ static int failure(whirl_dae *d, int flag)
       d->p.describe(d->p.ctx, imax, name, (int)sizeof name);
     }
     const size_t used = strlen(where);
-    snprintf(where + used, sizeof where - used, "; largest residual %.3g, in the equation of %s", fabs(r[imax]),
-             name);
+    snprintf(where + used, sizeof where - used, "; largest residual %.3g, in the equation of %s",
+             fabs(r[imax]), name);
   }
   N_VDestroy(rr);
   N_VDestroy(ele);
