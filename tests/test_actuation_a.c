@@ -165,8 +165,11 @@ TEST(growth_rate_against_time_integration)
    * function of period P = 2 pi/Im lambda (the fast modes, Re <= -230, are
    * gone after 1 tau), so the ratio of its maxima over the periods from
    * t0 = 2P and t1 = 24P, sampled at the same phases (400 per period), is
-   * e^{sigma (t1 - t0)}; with IDA at rtol 1e-10 and the amplitude 1e-6 e^2
-   * (nonlinear terms 1e-5 relative) the estimate holds to 1e-4 */
+   * e^{sigma (t1 - t0)}; with IDA at rtol 1e-12 and the amplitude 1e-6 e^2
+   * (nonlinear terms 1e-5 relative) the estimate holds to 1e-4.  (IDA's
+   * error per step is ~rtol |y| on a deviation of 1e-6 |y|: at rtol 1e-10
+   * that was 1.7e-4 in sigma once the frames no longer bounded its step,
+   * dense output; it passed before only because of the 400 stops a period) */
   const int n = 30;
   whirl_steady *sd = pinned(n, 10, 0.65);
   if (sd == NULL) {
@@ -192,8 +195,8 @@ TEST(growth_rate_against_time_integration)
   c.txy = 0.65;
   c.t_end = 16;
   c.interval = period / 400;
-  c.rtol = 1e-10;
-  c.atol = 1e-13;
+  c.rtol = 1e-12;
+  c.atol = 1e-15;
   dev_ctx d = {ys, m, 2 * period, 24 * period, period, 0, 0};
   whirl_dyn_stats s;
   CHECK(whirl_dyn_run(rod, &c, y, deviation, &d, &s) == 0, "run: %s", whirl_error_message());

@@ -20,8 +20,10 @@
 #include "whirl/h5.h"
 #include "whirl/rod.h"
 #include "whirl/linear.h"
+#include "whirl/params.h"
 #include "whirl/run.h"
 #include "whirl/scene.h"
+#include "whirl/steady.h"
 
 static char dir[64];
 
@@ -38,9 +40,9 @@ static int build(whirl_scene *sc, const char *const *kv, int n)
 }
 
 static const char *const scene_kv[] = {
-    "rod.length=0.0437",  "rod.radius=3.9e-4", "rod.young=1.13e6", "fluid.viscosity=2.37",
-    "drive.psi=11.3",     "drive.rpm=0.713",   "drive.eccentricity=0.0011",
-    "output.frames=7",    "output.points=23",
+    "rod.length=0.0437",         "rod.radius=3.9e-4", "rod.young=1.13e6",
+    "fluid.viscosity=2.37",      "drive.psi=11.3",    "drive.rpm=0.713",
+    "drive.eccentricity=0.0011", "output.frames=7",   "output.points=23",
 };
 
 TEST(round_trip_linear_run)
@@ -77,9 +79,15 @@ TEST(round_trip_linear_run)
   const struct {
     const char *name;
     double value;
-  } p[] = {{"kappa", kappa}, {"eta_perp", eperp}, {"eta_par", epar}, {"sp", sp},
-           {"tau", eperp * pow(L, 4) / kappa}, {"l_omega", pow(kappa / (eperp * omega), 0.25)},
-           {"zeta_r", 4 * M_PI * 2.37 * a * a}, {"psi", psi}, {"eccentricity", 0.0011}};
+  } p[] = {{"kappa", kappa},
+           {"eta_perp", eperp},
+           {"eta_par", epar},
+           {"sp", sp},
+           {"tau", eperp * pow(L, 4) / kappa},
+           {"l_omega", pow(kappa / (eperp * omega), 0.25)},
+           {"zeta_r", 4 * M_PI * 2.37 * a * a},
+           {"psi", psi},
+           {"eccentricity", 0.0011}};
   for (size_t i = 0; i < sizeof p / sizeof *p; i++) {
     double v = NAN;
     CHECK(whirl_h5_read_attr_double(path, "/params", p[i].name, &v) == 0, "%s", p[i].name);
@@ -139,7 +147,8 @@ TEST(no_file_on_failure)
   snprintf(path, sizeof path, "%s/missing-dir/run.h5", dir);
   CHECK(build(&sc, scene_kv, 9) == 0, "scene");
   whirl_run_result res;
-  CHECK(whirl_run(&sc, path, "test", NULL, NULL, &res) != 0, "cannot write into a missing directory");
+  CHECK(whirl_run(&sc, path, "test", NULL, NULL, &res) != 0,
+        "cannot write into a missing directory");
   CHECK(access(path, F_OK) != 0, "no file");
 }
 
@@ -171,8 +180,8 @@ TEST(frame_schedule)
   const struct {
     double t_end, interval;
     long last;
-  } c[] = {{0.9, 0.3, 3}, {1, 0.1, 10}, {0.7, 0.1, 7}, {1, 0.3, 4}, {1e-3, 1, 1},
-           {3, 1, 3},     {2.5, 1, 3},  {0.3, 0.1, 3}};
+  } c[] = {{0.9, 0.3, 3}, {1, 0.1, 10}, {0.7, 0.1, 7}, {1, 0.3, 4},
+           {1e-3, 1, 1},  {3, 1, 3},    {2.5, 1, 3},   {0.3, 0.1, 3}};
   for (size_t i = 0; i < sizeof c / sizeof *c; i++) {
     whirl_dyn_config cf = {0};
     cf.t_end = c[i].t_end;
@@ -196,8 +205,8 @@ TEST(every_drive_ends_at_t_end)
   const char *const extra[4] = {"rod.twist=false", "rod.twist=false", "numerics.step=0.05",
                                 "rod.twist=false"};
   for (int d = 0; d < 4; d++) {
-    const char *const kv[5] = {"numerics.t_end=0.9", "output.interval=0.3",
-                               "numerics.steady_tol=0", "rod.segments=20", extra[d]};
+    const char *const kv[5] = {"numerics.t_end=0.9", "output.interval=0.3", "numerics.steady_tol=0",
+                               "rod.segments=20", extra[d]};
     whirl_scene sc;
     char path[128];
     snprintf(path, sizeof path, "%s/drive%d.h5", dir, d);
@@ -230,11 +239,10 @@ TEST(every_drive_ends_at_t_end)
  * (the chunks of the extendable datasets are whole in the file). */
 TEST(estimate_bounds_the_file)
 {
-  const char *const kv[2][5] = {
-      {"numerics.t_end=400", "output.interval=0.5", "numerics.steady_tol=0", "rod.segments=10",
-       "rod.twist=true"},
-      {"numerics.t_end=40", "output.interval=2", "numerics.steady_tol=0", "rod.segments=700",
-       "rod.twist=false"}};
+  const char *const kv[2][5] = {{"numerics.t_end=400", "output.interval=0.5",
+                                 "numerics.steady_tol=0", "rod.segments=10", "rod.twist=true"},
+                                {"numerics.t_end=40", "output.interval=2", "numerics.steady_tol=0",
+                                 "rod.segments=700", "rod.twist=false"}};
   for (int i = 0; i < 2; i++) {
     whirl_scene sc;
     char path[128], xmf[128];
@@ -271,7 +279,11 @@ TEST(checkpoint_has_consistent_rates)
   whirl_run_result res;
   CHECK(whirl_run(&sc, path, "test", NULL, NULL, &res) == 0, "run: %s", whirl_error_message());
   const whirl_params *p = &sc.phys;
-  whirl_rod_params rp = {sc.segments, 0, p->drag_ratio, p->psi, p->eccentricity / p->length,
+  whirl_rod_params rp = {sc.segments,
+                         0,
+                         p->drag_ratio,
+                         p->psi,
+                         p->eccentricity / p->length,
                          p->twist_stiffness / p->kappa,
                          p->zeta_r / (p->eta_perp * p->length * p->length)};
   whirl_rod *rod = whirl_rod_alloc(&rp);
@@ -306,6 +318,95 @@ TEST(checkpoint_has_consistent_rates)
   unlink(xmf);
 }
 
+/* A run from rest (the rate ramped up over `ramp`) to its steady_tol stop:
+ * its stats, and its observables against Newton's steady state (yp = 0);
+ * err[0..3]: the relative differences of Fz, Tz, Txy, delta. */
+static int run_to_steady(int n, double sp, double ramp, double rtol, double atol, double tol,
+                         whirl_dyn_stats *s, double *err)
+{
+  whirl_rod_params p = {n, 0, whirl_drag_ratio_slender(100), 15 * M_PI / 180, 0, 0, 0};
+  whirl_rod *rod = whirl_rod_alloc(&p);
+  whirl_steady *st = whirl_steady_alloc(&p);
+  const int m = whirl_rod_size(rod);
+  double *y = malloc((size_t)m * sizeof *y), *yp = calloc((size_t)m, sizeof *yp);
+  int ok = rod && st && y && yp && whirl_steady_goto(st, sp) == WHIRL_OK;
+  if (ok) {
+    whirl_rod_straight(rod, y);
+    whirl_dyn_config c = {.sp = sp,
+                          .nsched = 2,
+                          .sched_t = {0, ramp},
+                          .sched_f = {0, 1},
+                          .t_end = 20,
+                          .interval = 0.02,
+                          .rtol = rtol,
+                          .atol = atol,
+                          .steady_tol = tol};
+    whirl_dyn_state ds = {y, yp, 0, 0, 0};
+    const char *name;
+    ok = whirl_dyn_integrate(rod, &c, &ds, NULL, NULL, s, &name) == WHIRL_OK;
+  }
+  if (ok) {
+    whirl_observables a, b;
+    whirl_steady_observables(st, &a);
+    whirl_rod_observables(rod, sp, y, yp, &b);
+    const double va[4] = {a.fz, a.tz, a.txy, a.delta}, vb[4] = {b.fz, b.tz, b.txy, b.delta};
+    for (int i = 0; i < 4; i++) {
+      err[i] = fabs(vb[i] - va[i]) / fabs(va[i]);
+    }
+  }
+  whirl_steady_free(st);
+  whirl_rod_free(rod);
+  free(y);
+  free(yp);
+  return ok;
+}
+
+/* The steady test (numerics.steady_tol, docs/scenes.md).  (1) At its noise
+ * floor: with steady_tol = rtol = 1e-6 the measured unsteadiness u =
+ * max|xdot| / max|v| sits at IDA's rate noise (~3e-6 at Sp = 1000) and the
+ * old test (u <= tol at a frame) waited for a lucky frame: this run stopped
+ * at 2.26 tau where the same run at rtol 1e-9 (noise ~1e-3 below tol, so u
+ * resolves 1e-6) stops at 1.3 tau.  The rule now extrapolates the clean
+ * exponential approach; it must stop within 25 % of that reference time
+ * (the approach wobbles by ~0.06 tau around tol there; 2.26 tau was 70 %
+ * late).  (2) Never early on a slow approach (a ramp over 1 tau to Sp = 5;
+ * rtol 1e-9, so that the integrator's error is far below tol): at the stop
+ * the observables are within steady_tol of Newton's steady state, as u <=
+ * tol implies for Sp below the slowest relaxation rate (12.4 / tau: the
+ * deviation is |xdot| / rate <= tol |v| Sp / 12.4). */
+TEST(steady_stop_is_timely_and_not_early)
+{
+  whirl_dyn_stats ref, s;
+  double eref[4] = {0}, e[4] = {0};
+  CHECK(run_to_steady(30, 1000, 0.01, 1e-9, 1e-9, 1e-6, &ref, eref), "reference run");
+  CHECK(run_to_steady(30, 1000, 0.01, 1e-6, 1e-9, 1e-6, &s, e), "run at rtol 1e-6");
+  CHECK(ref.steady && s.steady, "both steady (%d, %d)", ref.steady, s.steady);
+  CHECK(s.t_final <= 1.25 * ref.t_final, "stopped at %.3g tau, the resolved run at %.3g tau",
+        s.t_final, ref.t_final);
+  /* the stop at rtol 1e-6: u <= 1e-6 give or take IDA's noise (~3e-6), and
+   * IDA's own global error at rtol 1e-6: 1e-5 */
+  for (int i = 0; i < 4; i++) {
+    CHECK(e[i] <= 1e-5, "observable %d %.3g from Newton's", i, e[i]);
+  }
+  printf("  measured: Sp 1000: steady at %.3g tau (rtol 1e-6, %ld steps, delta %.2g from "
+         "Newton), %.3g tau (rtol 1e-9, %.2g)\n",
+         s.t_final, s.dae.steps, e[3], ref.t_final, eref[3]);
+  double es[4] = {0};
+  CHECK(run_to_steady(30, 5, 1.0, 1e-9, 1e-12, 1e-6, &s, es), "slow approach");
+  CHECK(s.steady && s.t_final > 1, "steady after the ramp (%d at %.3g tau)", s.steady, s.t_final);
+  /* the shape (delta) and the torques within tol; Fz, the small axial part
+   * of the drag (0.0103 here against drag forces ~Sp |x| ~ 1), carries the
+   * remaining rates' drag, u |v| ~ 1e-6 over 0.01: 1e-4 at most (1.2e-5
+   * measured, the same with the old rule) */
+  CHECK(es[1] <= 1e-6 && es[2] <= 1e-6 && es[3] <= 1e-6,
+        "Tz, Txy, delta %.3g %.3g %.3g from Newton's at the stop, t = %.3g tau", es[1], es[2],
+        es[3], s.t_final);
+  CHECK(es[0] <= 1e-4, "Fz %.3g from Newton's", es[0]);
+  printf("  measured: Sp 5, ramp 1 tau: steady at %.3g tau; Fz, Tz, Txy, delta %.2g %.2g %.2g "
+         "%.2g from Newton\n",
+         s.t_final, es[0], es[1], es[2], es[3]);
+}
+
 int main(void)
 {
   snprintf(dir, sizeof dir, "/tmp/whirl-test-run-XXXXXX");
@@ -320,6 +421,7 @@ int main(void)
   RUN(every_drive_ends_at_t_end);
   RUN(estimate_bounds_the_file);
   RUN(checkpoint_has_consistent_rates);
+  RUN(steady_stop_is_timely_and_not_early);
   rmdir(dir);
   return CHECK_DONE();
 }

@@ -50,12 +50,20 @@ whirl_dae *whirl_dae_alloc(const whirl_dae_problem *p, double t0, const double *
                            const double *yp0);
 void whirl_dae_free(whirl_dae *d);
 
-/* Integrate to tout (never past tstop, where the equations may have a
- * kink); *t, y, yp get the solution there.  WHIRL_ENUMERIC with IDA's
+/* Integrate to tout, never past tstop (where the equations may have a
+ * kink): IDA steps past tout when tout < tstop, and y, yp are then its
+ * interpolant at tout corrected onto F = 0 by Newton with the last
+ * iteration matrix (so that the algebraic equations hold as at a step's
+ * end); *t, y, yp get the solution there.  WHIRL_ENUMERIC with IDA's
  * reason, the time and the step on failure. */
 int whirl_dae_advance(whirl_dae *d, double tout, double tstop, double *t, double *y, double *yp);
 
 void whirl_dae_get_stats(const whirl_dae *d, whirl_dae_stats *s);
+
+
+/* IDA's current cj = alpha/h (d ydot / d y of its BDF formula): an error e
+ * in y is one of cj e in ydot; 0 before the first step or for NULL. */
+double whirl_dae_cj(const whirl_dae *d);
 
 /* The first step IDA tries (instead of its own estimate from yp0). */
 int whirl_dae_set_init_step(whirl_dae *d, double h);

@@ -77,8 +77,17 @@ double whirl_dyn_angle(const whirl_dyn_config *c, double t);
 double whirl_dyn_unsteadiness(const whirl_rod *rod, double omega, const double *y,
                               const double *yp);
 
-/* IDA from *t to exactly tout, stopping at each point of the schedule on
- * the way (where the equations have a kink); *t, y, yp: the state reached. */
+/* The noise floor of whirl_dyn_unsteadiness at (y, omega) for an
+ * integrator of tolerances (rtol, atol) and current cj (whirl_dae_cj): the
+ * rate error cj (rtol max|x| + atol) of a position error at its tolerance,
+ * over max|Omega| r; the steady test's (docs/scenes.md, steady_tol). */
+double whirl_dyn_rate_noise(const whirl_rod *rod, double omega, const double *y, double cj,
+                            double rtol, double atol);
+
+/* IDA from *t to exactly tout, never past a point of the schedule (where
+ * the equations have a kink) nor t_end: IDA steps past other output times
+ * and the state there is its interpolant corrected onto the DAE (dense
+ * output, whirl_dae_advance); *t, y, yp: the state reached. */
 int whirl_dyn_advance(whirl_dae *dae, const whirl_dyn_config *c, double tout, double *t,
                       double *y, double *yp);
 
@@ -110,6 +119,8 @@ typedef struct {
   const char *name; /* what it is, for /solver/integrator */
   int (*advance)(void *self, double tout, double *t);
   void (*frame)(void *self, double t, whirl_dyn_frame *f);
+  /* its IDA (for the steady test's noise floor, whirl_dae_cj), NULL if none */
+  const whirl_dae *(*dae)(const void *self);
 } whirl_dyn_integrator;
 
 /* THE output loop of every run: frame 0 (unless c->resumed), then advance

@@ -109,7 +109,8 @@ int whirl_dyn_consistent(whirl_rod *rod, double omega, double *y, double *yp)
     goto done;
   }
   rate0_ctx rc = {rod, omega, y};
-  if (rate0_res(&rc, z, r) != 0 || whirl_band_linear_jacobian(a, rate0_res, &rc, z, r, work, 1.0) != WHIRL_OK ||
+  if (rate0_res(&rc, z, r) != 0 ||
+      whirl_band_linear_jacobian(a, rate0_res, &rc, z, r, work, 1.0) != WHIRL_OK ||
       whirl_band_factor(a) != WHIRL_OK) {
     st = whirl_error_set(WHIRL_ENUMERIC, "dynamics: the initial rates' system is %s at t = 0",
                          "not finite or singular");
@@ -198,8 +199,7 @@ static int dae_jac(void *ctx, double t, double cj, const double *y, const double
   return whirl_rod_jacobian(d->rod, whirl_dyn_rate(d->c, t), cj, y, yp, jac);
 }
 
-double whirl_dyn_unsteadiness(const whirl_rod *rod, double omega, const double *y,
-                              const double *yp)
+double whirl_dyn_unsteadiness(const whirl_rod *rod, double omega, const double *y, const double *yp)
 {
   const int k = whirl_rod_block(rod), nb = whirl_rod_size(rod) / k;
   double vmax = 0, xdmax = 0;
@@ -254,6 +254,74 @@ long whirl_dyn_frame_after(const whirl_dyn_config *c, double t)
   return k > (double)last ? last : (long)k;
 }
 
+double whirl_dyn_rate_noise(const whirl_rod *rod, double omega, const double *y, double cj,
+                            double rtol, double atol)
+{
+  const int k = whirl_rod_block(rod), nb = whirl_rod_size(rod) / k;
+  double vmax = 0, xmax = 0;
+  for (int b = 0; b < nb; b++) {
+    const double *x = y + k * b;
+    vmax = fmax(vmax, fabs(omega) * hypot(x[0], x[1]));
+    xmax = fmax(xmax, fmax(fabs(x[0]), fmax(fabs(x[1]), fabs(x[2]))));
+  }
+  const double e = cj * (rtol * xmax + atol);
+  return vmax > 0 ? e / vmax : e;
+}
+
+/* The steady test's memory: the last frames whose unsteadiness stood
+ * clear of the noise floor (u >= STEADY_CLEAR nu), consecutive. */
+#define STEADY_CLEAR 10.0
+/* the extrapolation's margin: the approach may slow down (a slower mode
+ * taking over, or the oscillation of a rotating perturbation, as at Sp =
+ * 1000, N = 30, where u lingered at 1.2-1.6e-6 over 0.06 tau after the
+ * clean frames' rate had predicted 1e-6) */
+#define STEADY_MARGIN 4.0
+typedef struct {
+  int clean;         /* clean frames kept (at most 3), each below the one before */
+  double t[3], u[3]; /* them, the newest last */
+} steady_memory;
+
+/* Whether the frame (t, u, nu) is steady to tol (docs/scenes.md,
+ * numerics.steady_tol): u = max|xdot| / max|v| <= tol measured (the rule
+ * of old), or, where the measurement cannot resolve tol (u at IDA's noise
+ * floor nu, the rate error of an error cj (rtol |x| + atol) in x), by the
+ * exponential approach extrapolated from the last three clean frames: the
+ * slower of their two decay rates carried from the newest of them to t
+ * must be <= tol, and u itself no more than that plus nu (no sign of a
+ * slower motion above the noise). */
+static int steady_test(steady_memory *m, double t, double u, double nu, double tol)
+{
+  if (u <= tol) {
+    return 1;
+  }
+  if (u >= STEADY_CLEAR * nu) { /* clean: remember it */
+    if (m->clean > 0 && u >= m->u[m->clean - 1]) {
+      m->clean = 0; /* not decaying: start again */
+    }
+    if (m->clean == 3) {
+      memmove(m->t, m->t + 1, 2 * sizeof *m->t);
+      memmove(m->u, m->u + 1, 2 * sizeof *m->u);
+      m->clean = 2;
+    }
+    m->t[m->clean] = t;
+    m->u[m->clean] = u;
+    m->clean++;
+    return 0;
+  }
+  if (m->clean < 3) {
+    m->clean = 0; /* noise, and no clean history to extrapolate from */
+    return 0;
+  }
+  const double r1 = log(m->u[1] / m->u[0]) / (m->t[1] - m->t[0]);
+  const double r2 = log(m->u[2] / m->u[1]) / (m->t[2] - m->t[1]);
+  const double rate = fmax(r1, r2); /* < 0: the slower decay */
+  if (!(rate < 0)) {
+    return 0;
+  }
+  const double est = m->u[2] * exp(rate * (t - m->t[2]));
+  return est <= tol / STEADY_MARGIN && u <= est + nu;
+}
+
 int whirl_dyn_loop(whirl_rod *rod, const whirl_dyn_config *c, const whirl_dyn_integrator *in,
                    void *self, whirl_dyn_output out, void *ctx, whirl_dyn_stats *stats)
 {
@@ -262,6 +330,7 @@ int whirl_dyn_loop(whirl_rod *rod, const whirl_dyn_config *c, const whirl_dyn_in
   double t = c->t_start;
   int st = WHIRL_OK, stop = 0;
   whirl_dyn_frame f;
+  steady_memory sm = {0};
   stats->max_drift = 0;
   stats->steady = 0;
   if (!c->resumed) { /* a resumed run does not store its first frame again */
@@ -279,10 +348,15 @@ int whirl_dyn_loop(whirl_rod *rod, const whirl_dyn_config *c, const whirl_dyn_in
     f.drift = whirl_rod_drift(rod, f.y);
     stats->max_drift = fmax(stats->max_drift, f.drift);
     stop = out ? out(ctx, &f) : 0;
-    if (c->steady_tol > 0 && t >= last_kink && f.yp != NULL &&
-        whirl_dyn_unsteadiness(rod, f.omega, f.y, f.yp) <= c->steady_tol) {
-      stats->steady = 1;
-      break;
+    if (c->steady_tol > 0 && t >= last_kink && f.yp != NULL) {
+      const whirl_dae *dae = in->dae ? in->dae(self) : NULL;
+      const double u = whirl_dyn_unsteadiness(rod, f.omega, f.y, f.yp);
+      const double nu =
+          whirl_dyn_rate_noise(rod, f.omega, f.y, whirl_dae_cj(dae), c->rtol, c->atol);
+      if (steady_test(&sm, t, u, nu, c->steady_tol)) {
+        stats->steady = 1;
+        break;
+      }
     }
   }
   stats->t_final = t;
@@ -298,13 +372,16 @@ typedef struct {
   double t;
 } speed_ida;
 
-int whirl_dyn_advance(whirl_dae *dae, const whirl_dyn_config *c, double tout, double *t,
-                      double *y, double *yp)
+int whirl_dyn_advance(whirl_dae *dae, const whirl_dyn_config *c, double tout, double *t, double *y,
+                      double *yp)
 {
   int st = WHIRL_OK;
   while (st == WHIRL_OK && *t < tout * (1 - 1e-14)) {
-    /* stop exactly at tout: an interpolated state misses the constraints */
-    st = whirl_dae_advance(dae, tout, fmin(tout, next_stop(c, *t)), t, y, yp);
+    /* IDA stops only at the schedule's kinks and at t_end (tstop); other
+     * output times are its interpolant, corrected onto the DAE (dense
+     * output, whirl_dae_advance): *t is the last time returned, a kink
+     * when IDA stopped there */
+    st = whirl_dae_advance(dae, tout, next_stop(c, *t), t, y, yp);
   }
   return st;
 }
@@ -322,13 +399,14 @@ static void speed_frame(void *self, double t, whirl_dyn_frame *f)
   speed_ida *w = self;
   const whirl_dyn_config *c = w->dc.c;
   set_couple(w->dc.rod, c, t);
-  *f = (whirl_dyn_frame){t,    whirl_dyn_angle(c, t),   whirl_dyn_rate(c, t),
-                         w->y, w->yp,                    0,
-                         whirl_dyn_couple(c, t), whirl_rod_size(w->dc.rod)};
+  *f = (whirl_dyn_frame){t, whirl_dyn_angle(c, t),  whirl_dyn_rate(c, t),     w->y, w->yp,
+                         0, whirl_dyn_couple(c, t), whirl_rod_size(w->dc.rod)};
 }
 
+static const whirl_dae *speed_dae(const void *self) { return ((const speed_ida *)self)->dae; }
+
 static const whirl_dyn_integrator speed_integrator = {"SUNDIALS IDA (BDF), banded LU (LAPACK)",
-                                                      speed_advance, speed_frame};
+                                                      speed_advance, speed_frame, speed_dae};
 
 /* IDA from s (its rates: consistent ones computed unless s->have_yp). */
 static int speed_open(speed_ida *w, whirl_rod *rod, const whirl_dyn_config *c, whirl_dyn_state *s)
@@ -345,8 +423,8 @@ static int speed_open(speed_ida *w, whirl_rod *rod, const whirl_dyn_config *c, w
       (st = whirl_dyn_consistent(rod, whirl_dyn_rate(c, c->t_start), s->y, s->yp)) != WHIRL_OK) {
     return st;
   }
-  whirl_dae_problem p = {n,  bw,      bw,      dae_res, dae_jac,  &w->dc,
-                         w->id, c->rtol, c->atol, 1e3,     500000, describe, NULL};
+  whirl_dae_problem p = {n,       bw,      bw,  dae_res, dae_jac,  &w->dc, w->id,
+                         c->rtol, c->atol, 1e3, 500000,  describe, NULL};
   if ((w->dae = whirl_dae_alloc(&p, c->t_start, s->y, s->yp)) == NULL) {
     return whirl_error_cause(WHIRL_ENUMERIC, "dynamics: cannot set up IDA");
   }

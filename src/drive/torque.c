@@ -380,8 +380,10 @@ static void tida_frame(void *self, double t, whirl_dyn_frame *f)
                          0,       applied(w->d.c, t), n + 2};
 }
 
+static const whirl_dae *tida_dae(const void *self) { return ((const torque_ida *)self)->dae; }
+
 static const whirl_dyn_integrator tida_integrator = {
-    "SUNDIALS IDA (BDF), bordered banded LU (LAPACK)", tida_advance, tida_frame};
+    "SUNDIALS IDA (BDF), bordered banded LU (LAPACK)", tida_advance, tida_frame, tida_dae};
 
 /* Backward Euler of fixed step c->step (halved where Newton fails); the
  * last step before an output time is shortened to land on it. */
@@ -420,7 +422,7 @@ static void euler_frame(void *self, double t, whirl_dyn_frame *f)
 
 static const whirl_dyn_integrator euler_integrator = {
     "backward Euler (fixed step, halved where Newton fails), bordered LU", euler_advance,
-    euler_frame};
+    euler_frame, NULL};
 
 int whirl_torque_integrate(whirl_rod *rod, const whirl_dyn_config *c0, whirl_dyn_state *s,
                            whirl_dyn_output out, void *ctx, whirl_dyn_stats *stats,

@@ -29,6 +29,14 @@
  * keeps the length drift small (docs/model.md). */
 #define NLS_COEF 0.005
 
+/* A new Jacobian when cj = alpha/h has moved by more than this fraction
+ * since the last (IDA's default 0.25).  Measured by callgrind (docs/design.md):
+ * with dense output IDA stops less often, keeps its Jacobian longer, and
+ * Newton (at the tight NLS_COEF) pays with iterations; at 0.1 the seed's
+ * experiment from rest took 687 steps, 62 Jacobians, 938 residuals, 3.0e8
+ * instructions (0.25: 728, 42, 1542, 3.7e8; 0.05: 746, 93, 934, 3.5e8). */
+#define DELTA_CJ 0.1
+
 struct whirl_dae {
   whirl_dae_problem p;
   SUNContext sun;
@@ -38,6 +46,9 @@ struct whirl_dae {
   SUNLinearSolver ls;
   whirl_band *jac;    /* the caller's Jacobian, copied into a */
   whirl_bordered *bd; /* the bordered form: a's content */
+  double *work;       /* 2 n: the correction of interpolated outputs */
+  double cj_jac;      /* the cj of the matrix last factored */
+  long corr_res;      /* residuals the corrections evaluated */
 };
 
 /* ---- IDA's vector arithmetic ------------------------------------------- */
@@ -319,6 +330,7 @@ static int bjac_cb(realtype t, realtype cj, N_Vector y, N_Vector yp, N_Vector r,
   (void)t2;
   (void)t3;
   (void)a;
+  d->cj_jac = cj;
   return d->p.bjac(d->p.ctx, t, cj, N_VGetArrayPointer(y), N_VGetArrayPointer(yp), d->bd);
 }
 
@@ -338,6 +350,7 @@ static int jac_cb(realtype t, realtype cj, N_Vector y, N_Vector yp, N_Vector r, 
   (void)t1;
   (void)t2;
   (void)t3;
+  d->cj_jac = cj;
   return d->p.jac(d->p.ctx, t, cj, N_VGetArrayPointer(y), N_VGetArrayPointer(yp), d->jac);
 }
 
@@ -371,6 +384,7 @@ static int setup(whirl_dae *d, double t0)
       (st = check(IDASetId(d->ida, d->id), "IDASetId")) ||
       (st = check(IDASetSuppressAlg(d->ida, SUNTRUE), "IDASetSuppressAlg")) ||
       (st = check(IDASetNonlinConvCoef(d->ida, NLS_COEF), "IDASetNonlinConvCoef")) ||
+      (st = check(IDASetDeltaCjLSetup(d->ida, DELTA_CJ), "IDASetDeltaCjLSetup")) ||
       (st = check(IDASetMaxNumSteps(d->ida, p->max_steps > 0 ? p->max_steps : 100000),
                   "IDASetMaxNumSteps"))) {
     return st;
@@ -402,10 +416,12 @@ whirl_dae *whirl_dae_alloc(const whirl_dae_problem *p, double t0, const double *
   } else {
     d->jac = whirl_band_alloc(p->n, p->kl, p->ku);
   }
+  d->work = malloc(2 * (size_t)p->n * sizeof *d->work);
   d->a = whirl_matrix(d, d->sun);
   d->ida = IDACreate(d->sun);
   d->ls = whirl_solver(d->sun);
-  if (!d->y || !d->yp || !d->id || !d->atol || !d->a || (!d->jac && !d->bd) || !d->ida || !d->ls) {
+  if (!d->y || !d->yp || !d->id || !d->atol || !d->a || (!d->jac && !d->bd) || !d->ida || !d->ls ||
+      !d->work) {
     whirl_dae_free(d);
     whirl_error_set(WHIRL_ENOMEM, "IDA: no memory for %d unknowns", p->n);
     return NULL;
@@ -447,6 +463,7 @@ void whirl_dae_free(whirl_dae *d)
   N_VDestroy(d->atol);
   whirl_band_free(d->jac);
   whirl_bordered_free(d->bd);
+  free(d->work);
   SUNContext_Free(&d->sun);
   free(d);
 }
@@ -521,6 +538,52 @@ static int failure(whirl_dae *d, int flag)
              fname, where);
 }
 
+/* An interpolated output (y, yp at t) onto the DAE: Newton on F(t, y + d,
+ * yp + cj d) = 0 (the differential rates move with cj d, as in IDA's
+ * corrector) with the iteration matrix IDA last factored (its cj), until
+ * the correction is 1e-3 of the error weights (at most 3 iterations).
+ * IDA's interpolant misses the algebraic equations (the rod's lengths by
+ * ~1e-7 at rtol 1e-6, docs/model.md); this puts the output on them, and its
+ * rates and multipliers on the force equations, as a step's end is. */
+static void correct(whirl_dae *d, double t, double *y, double *yp)
+{
+  const int n = d->p.n;
+  double *r = d->work, *dx = d->work + n;
+  const double *id = d->p.id, cj = d->cj_jac;
+  if (!(cj > 0)) {
+    return; /* no matrix yet */
+  }
+  for (int it = 0; it < 3; it++) {
+    d->corr_res++;
+    if (d->p.res(d->p.ctx, t, y, yp, r) != 0) {
+      return;
+    }
+    for (int i = 0; i < n; i++) {
+      dx[i] = -r[i];
+    }
+    const int st = d->bd ? whirl_bordered_solve(d->bd, dx) : whirl_band_solve(d->jac, dx);
+    if (st != WHIRL_OK) {
+      return;
+    }
+    double worst = 0;
+    for (int i = 0; i < n; i++) {
+      if (!isfinite(dx[i])) {
+        return;
+      }
+    }
+    for (int i = 0; i < n; i++) {
+      y[i] += dx[i];
+      if (id[i] != 0) {
+        yp[i] += cj * dx[i];
+        worst = fmax(worst, fabs(dx[i]) / (d->p.rtol * fabs(y[i]) + d->p.atol));
+      }
+    }
+    if (worst <= 1e-3) {
+      return;
+    }
+  }
+}
+
 int whirl_dae_advance(whirl_dae *d, double tout, double tstop, double *t, double *y, double *yp)
 {
   realtype tret = 0;
@@ -535,7 +598,17 @@ int whirl_dae_advance(whirl_dae *d, double tout, double tstop, double *t, double
   if (flag < 0) {
     return failure(d, flag);
   }
+  realtype tn = tret;
+  if (IDAGetCurrentTime(d->ida, &tn) == IDA_SUCCESS && tn != tret) {
+    correct(d, tret, y, yp); /* interpolated: tret is short of IDA's step end tn */
+  }
   return WHIRL_OK;
+}
+
+double whirl_dae_cj(const whirl_dae *d)
+{
+  realtype cj = 0;
+  return d != NULL && IDAGetCurrentCj(d->ida, &cj) == IDA_SUCCESS ? cj : 0;
 }
 
 void whirl_dae_get_stats(const whirl_dae *d, whirl_dae_stats *s)
@@ -546,7 +619,7 @@ void whirl_dae_get_stats(const whirl_dae *d, whirl_dae_stats *s)
   IDAGetNumSteps(d->ida, &v);
   s->steps = v;
   IDAGetNumResEvals(d->ida, &v);
-  s->res_evals = v;
+  s->res_evals = v + d->corr_res; /* IDA's and the output corrections' */
   IDAGetNumJacEvals(d->ida, &v);
   s->jac_evals = v;
   IDAGetNumNonlinSolvIters(d->ida, &v);
