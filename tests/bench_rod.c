@@ -281,6 +281,8 @@ int main(void)
   double t = run_from_rest(100, 1000, 10, 1e-6, &s);
   row("rod_run_from_rest", "Sp=1000,N=100,steady 1e-6", t, "s", 0.25);
   row("rod_run_from_rest_steps", "Sp=1000,N=100", (double)s.dae.steps, "-", NAN);
+  row("rod_run_from_rest_jacobians", "Sp=1000,N=100", (double)s.dae.jac_evals, "-", NAN);
+  row("rod_run_from_rest_residuals", "Sp=1000,N=100", (double)s.dae.res_evals, "-", NAN);
   row("rod_run_from_rest_t_final", "Sp=1000,N=100 [tau]", s.t_final, "-", NAN);
   row("rod_run_from_rest_per_step", "Sp=1000,N=100", 1e6 * t / (double)s.dae.steps, "us", NAN);
   /* scenes/rod-experiment.ini: 1 rpm (Sp = 79.7), the rate ramped over
@@ -288,6 +290,8 @@ int main(void)
   t = run_from_rest_ramp(100, 79.7, 10.0 / 761, 10, 1e-6, &s);
   row("rod_experiment_from_rest", "Sp=79.7,N=100,steady 1e-6", t, "s", 0.03);
   row("rod_experiment_from_rest_steps", "Sp=79.7,N=100", (double)s.dae.steps, "-", NAN);
+  row("rod_experiment_from_rest_jacobians", "Sp=79.7,N=100", (double)s.dae.jac_evals, "-", NAN);
+  row("rod_experiment_from_rest_t_final", "Sp=79.7,N=100 [tau]", s.t_final, "-", NAN);
   const int fine[3] = {800, 1600, 3200};
   for (int k = 0; k < 3; k++) {
     double w;
@@ -341,5 +345,6 @@ int main(void)
   t = run_from_rest(100, 1000, 10, 1e-6, &s);
   row("rod_twist_run_from_rest", "Sp=1000,N=100,steady 1e-6", t, "s", 0.4);
   row("rod_twist_run_from_rest_steps", "Sp=1000,N=100", (double)s.dae.steps, "-", NAN);
+  row("rod_twist_run_from_rest_t_final", "Sp=1000,N=100 [tau]", s.t_final, "-", NAN);
   return 0;
 }
