@@ -184,16 +184,46 @@ def cusp(sec, w):
         for i, r in enumerate(rs):
             nf = len(r.tsv()["Sp"]) if r.rc == 0 else 0
             lo[i], hi[i] = (mids[i], hi[i]) if nf >= 2 else (lo[i], mids[i])
+    # The cusp from the folds themselves: near it Sp+ - Sp- = b sqrt(E_c - E) (a cusp's normal form), so
+    # (Sp+ - Sp-)^2 is linear in E and vanishes at E_c; a quadratic through the squared gaps at three
+    # eccentricities below the bisection's lower bound (where the continuation still sees both folds)
+    # gives E_c, and the linear fit through the two nearest the cusp its spread.
+    fr = (0.85, 0.925, 1.0)
+    gaps = w.map([["continue"] + base(psi, f * l) + ["--segments", "100", "--no-twist", "--sp", "0.1:1e3", "--folds"]
+                  for psi, l in zip(psis, lo) for f in fr])
+    cmds += gaps
     for i, psi in enumerate(psis):
+        es, g2 = [], []
+        for k, f in enumerate(fr):
+            r = gaps[i * len(fr) + k]
+            if r.rc == 0 and len(r.tsv()["Sp"]) >= 2:
+                sp = sorted(r.tsv()["Sp"][:2])
+                es.append(f * lo[i])
+                g2.append((sp[1] - sp[0]) ** 2)
+        ext, spread = float("nan"), float("nan")
+        if len(es) == 3:
+            c = np.polyfit(es, g2, 2)
+            roots = [x.real for x in np.roots(c) if abs(x.imag) < 1e-12 and x.real > es[-1] * 0.99]
+            lin = np.polyfit(es[1:], g2[1:], 1)
+            e_lin = -lin[1] / lin[0]
+            if roots:
+                ext = min(roots)
+                spread = abs(ext - e_lin)
         rows.append(["%g" % psi, g(ec[i], 4), "%s ... %s" % (g(lo[i], 4), g(hi[i], 4)) if ok[i] else
-                     "bracket failed: folds at 2 E_c", g(0.5 * (lo[i] + hi[i]) / ec[i], 3)])
-    sec.table(["psi", "linear E_c (whirl linear --cusp)", "rod, no twist, bisection (2 folds below, none above)",
-               "rod / linear"], rows)
+                     "bracket failed: folds at 2 E_c",
+                     "%s +- %s" % (g(ext, 4), g(spread, 1)) if math.isfinite(ext) else "n/a",
+                     g((ext if math.isfinite(ext) else 0.5 * (lo[i] + hi[i])) / ec[i], 3)])
+    sec.table(["psi", "linear E_c (whirl linear --cusp)", "rod, no twist, bisection on the fold count",
+               "rod, from the fold gap (Sp+ - Sp-)^2 -> 0", "rod / linear"], rows)
     sec.p("The bisection runs `whirl continue --folds` over Sp = 0.1 ... 1e3 (the folds that merge lie at Sp 13 ... "
           "81; the same steps as over 0.1 ... 1e5 up to 1e3, at a seventh of the cost). Near the cusp the two folds "
           "come closer than the continuation's step and it stops seeing them (a start at Sp = 1 instead of 0.1 "
           "misses the pair at psi 15, E = 0.0777 that the start at 0.1 finds), so the rod's E_c here is a lower "
-          "bound, resolved to the bisection's bracket.")
+          "bound, resolved to the bisection's bracket. The fourth column does not depend on seeing the pair: the squared "
+          "distance of the two folds, (Sp+ - Sp-)^2, goes linearly to zero at a cusp; it is fitted (a quadratic "
+          "in E) through the folds at 0.85, 0.925 and 1 times the bisection's lower bound and extrapolated to zero; "
+          "the +- is its distance from the straight line through the two nearest points. (docs/model.md's earlier "
+          "0.0769 came from a fold count at coarser steps and was low for this reason.)")
     sec.commands(cmds, "commands of the cusp bisection")
 
 
