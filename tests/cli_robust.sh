@@ -7,6 +7,21 @@ LONG="scenes/rod-sp1000.ini --set numerics.steady_tol=0 --set numerics.t_end=1e6
 h5_complete() { # FILE -> prints "complete frames"
   /usr/bin/python3 -c "import sys, h5py; f = h5py.File(sys.argv[1], 'r'); print(f.attrs['complete'], f['series/time'].shape[0])" "$1"
 }
+# kill_stored PID FILE MIN: SIGKILL the run PID once FILE holds MIN frames (read
+# beside the writer, without HDF5's file lock; a read that catches a write
+# half done fails and is tried again), or when it has ended by itself. Not a
+# fixed delay: how far a run gets in 0.8 s depends on the machine and its load.
+kill_stored() {
+  i=0
+  while kill -0 "$1" 2>/dev/null && [ $i -lt 1200 ]; do
+    n=$(HDF5_USE_FILE_LOCKING=FALSE /usr/bin/python3 -c "import sys, h5py; print(h5py.File(sys.argv[1], 'r')['series/time'].shape[0])" "$2" 2>/dev/null) || n=0
+    [ "${n:-0}" -ge "$3" ] && break
+    sleep 0.05
+    i=$((i + 1))
+  done
+  kill -KILL "$1" 2>/dev/null
+  wait "$1" 2>/dev/null || true
+}
 
 # SIGINT: exit 130, the file closed cleanly with complete = 0 and the frames so far
 expect "SIGINT stops the run" 130 timeout --preserve-status -s INT 1.5 $BIN run $LONG -o "$TMPD/int.h5"
@@ -46,10 +61,10 @@ set -- $(h5_complete "$TMPD/fail.h5" 2>/dev/null)
 # SIGKILL mid-run: the file stays readable up to its last checkpoint, and
 # --resume finishes it with the result of an uninterrupted run (to the
 # solver's tolerance: rtol 1e-6, and IDA's history restarts at the checkpoint)
-RES="scenes/rod-sp1000.ini --set rod.segments=200 --set numerics.steady_tol=0 --set numerics.t_end=400 --set output.interval=1"
+RES="scenes/rod-sp1000.ini --set rod.segments=200 --set numerics.steady_tol=0 --set numerics.t_end=800 --set output.interval=2"
 expect "uninterrupted reference" 0 $BIN run $RES -o "$TMPD/ref.h5"
-timeout -s KILL 0.8 $BIN run $RES -o "$TMPD/k9.h5" >/dev/null 2>&1
-sleep 0.3
+$BIN run $RES -o "$TMPD/k9.h5" >/dev/null 2>&1 &
+kill_stored $! "$TMPD/k9.h5" 2
 set -- $(h5_complete "$TMPD/k9.h5" 2>/dev/null)
 [ "${1:-x}" = 0 ] && [ "${2:-0}" -ge 1 ] && [ "${2:-0}" -lt 401 ] && ok "killed run's file readable, complete = 0, $2 of 401 frames" || bad "killed run's file" "${1:-none} ${2:-}"
 expect "resume" 0 $BIN run --resume "$TMPD/k9.h5"
@@ -113,8 +128,8 @@ PY
 # be compared across the folds' slow passages, which amplify any change)
 TRES="scenes/rampB-0mm.ini --set rod.segments=200 --set output.interval=2 --set drive.schedule=0:0.6"
 expect "uninterrupted torque ramp" 0 $BIN run $TRES -o "$TMPD/tref.h5"
-timeout -s KILL 0.6 $BIN run $TRES -o "$TMPD/tk9.h5" >/dev/null 2>&1
-sleep 0.3
+$BIN run $TRES -o "$TMPD/tk9.h5" >/dev/null 2>&1 &
+kill_stored $! "$TMPD/tk9.h5" 2
 set -- $(h5_complete "$TMPD/tk9.h5" 2>/dev/null)
 [ "${1:-x}" = 0 ] && [ "${2:-0}" -ge 1 ] && ok "killed torque run's file readable, complete = 0, $2 frames" || bad "killed torque run" "${1:-none} ${2:-}"
 expect "resume the torque run" 0 $BIN run --resume "$TMPD/tk9.h5"

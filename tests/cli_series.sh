@@ -42,13 +42,16 @@ assert dk <= 1e-6, dk
 r, v = s["states/r"][0], s["states/velocity"][0]
 assert s["states/velocity"].attrs["units"] == b"L/tau"
 assert np.abs(v - np.stack([-2 * r[:, 1], 2 * r[:, 0], 0 * r[:, 0]], axis=1)).max() <= 1e-15
-# and the run's, in the lab at its last frame, Omega e_z x r in L/s: the
-# stop's |xdot| <= 1e-9 max |Omega e_z x r|
+# and the run's, in the lab at its last frame, Omega e_z x r in L/s, up to
+# what the stop leaves: the steady test (docs/scenes.md) stops at a measured
+# u <= steady_tol/4 + nu, nu = c_j (rtol max|x| + atol)/max|v| the noise of
+# the rates IDA returns, 1..4 rtol at the steps of a run near steady (the
+# same page): with rtol = steady_tol = 1e-9, |xdot| <= ~5e-9; 1e-8 bounds it
 rl, vl, om = f["series/r"][-1], f["series/velocity"][-1], f["series/clamp_rate"][-1]
 rot = np.stack([-om * rl[:, 1], om * rl[:, 0], 0 * rl[:, 0]], axis=1)
 dv = np.abs(vl - rot).max() / np.abs(rot).max()
 print("measured: run's velocity vs Omega e_z x r: %.2g relative" % dv)
-assert dv <= 1.01e-9, dv
+assert dv <= 1e-8, dv
 PY
 sed 's/^/  /' "$TMPD/py.out" | grep measured
 
