@@ -17,7 +17,9 @@
 #include "check.h"
 #include "whirl/band.h"
 #include "whirl/dynamics.h"
+#include "whirl/continuation.h"
 #include "whirl/error.h"
+#include "whirl/params.h"
 #include "whirl/rod.h"
 #include "whirl/steady.h"
 
@@ -207,6 +209,71 @@ TEST(iterations_and_condition_numbers)
   }
 }
 
+/* A fold of the steady branch (psi 80, E 0.04, L/a = 114.9425, twist): the
+ * branch of states walked up from small Sp reaches a largest Sp and turns
+ * back.  The walk must say so, at that Sp, instead of "smaller Sp steps
+ * may help" (before: "Newton failed at Sp = 10409.2 coming from Sp =
+ * 10408.7").  The independent reference is the turning point of the
+ * pseudo-arclength continuation (whirl_continue: another formulation, the
+ * bordered system in (y, ln Sp), no natural-parameter Newton): the vertex
+ * of the parabola through its three points around the largest Sp. */
+typedef struct {
+  double s[3], mu[3]; /* the last three points: index, ln Sp */
+  int k, done;
+  double top; /* ln Sp at the turning point */
+} fold_track;
+
+static int track_fold(void *ctx, const whirl_branch_point *pt)
+{
+  fold_track *f = ctx;
+  if (pt->fold) {
+    return 0; /* folds of Tz(Sp) are not turning points of Sp */
+  }
+  for (int i = 0; i < 2; i++) {
+    f->s[i] = f->s[i + 1];
+    f->mu[i] = f->mu[i + 1];
+  }
+  f->s[2] = f->k++;
+  f->mu[2] = log(pt->obs.sp);
+  if (f->k >= 3 && f->mu[2] < f->mu[1] && f->mu[1] >= f->mu[0]) {
+    /* mu against the point index: the points are about equally spaced in
+     * arclength near the turn (the step control's ds varies slowly) */
+    const double d1 = f->mu[1] - f->mu[0], d2 = f->mu[2] - f->mu[1], c2 = (d2 - d1) / 2;
+    const double sv = 0.5 - d1 / (2 * c2); /* from s[0] */
+    f->top = f->mu[0] + d1 * sv + c2 * sv * (sv - 1);
+    f->done = 1;
+    return 1;
+  }
+  return 0;
+}
+
+TEST(fold_of_the_steady_branch_is_reported)
+{
+  const double sl = 114.9425;
+  whirl_rod_params p = {100, 1, whirl_drag_ratio_slender(sl), 80 * M_PI / 180, 0.04, 0, 0};
+  whirl_params_rod_twist(sl, WHIRL_POISSON_DEFAULT, &p.twist_stiffness, &p.zeta);
+  fold_track f = {{0}, {0}, 0, 0, 0};
+  whirl_continue(&p, 5e3, 2e4, track_fold, &f, NULL);
+  CHECK(f.done, "the continuation turns back in Sp between 5e3 and 2e4");
+  const double sp_fold = exp(f.top);
+  whirl_steady *st = whirl_steady_alloc(&p);
+  CHECK(whirl_steady_goto(st, 1e4) == WHIRL_OK, "steady at Sp = 1e4, below the fold: %s",
+        whirl_error_message());
+  const int rc = whirl_steady_goto(st, 1.1e4);
+  const char *msg = rc != WHIRL_OK ? whirl_error_message() : "";
+  const char *at = strstr(msg, "folds back at Sp = ");
+  CHECK(rc != WHIRL_OK && at != NULL, "the walk to 1.1e4 reports the fold: '%s'", msg);
+  if (at != NULL) {
+    const double sp = strtod(at + strlen("folds back at Sp = "), NULL);
+    printf("measured: fold of the branch at Sp %.8g (continuation %.8g)\n", sp, sp_fold);
+    /* both turning points are parabolas through discrete points 0.01 ..
+     * 0.1 apart in arclength: their cubic error is ~1e-5 in ln Sp; 1e-4
+     * relative also absorbs the message's 6 digits */
+    CHECK(fabs(sp - sp_fold) <= 1e-4 * sp_fold, "the fold's Sp %.8g against %.8g", sp, sp_fold);
+  }
+  whirl_steady_free(st);
+}
+
 /* An equilibrated solve of a badly scaled system: rows 1e12 and 1 apart,
  * the kind of the rod's force and constraint rows. */
 TEST(equilibrated_band_solve_is_accurate_in_small_rows)
@@ -248,5 +315,6 @@ int main(void)
   RUN(consistent_rates_at_2000_segments);
   RUN(consistent_rates_of_a_bent_rod_satisfy_the_dae);
   RUN(iterations_and_condition_numbers);
+  RUN(fold_of_the_steady_branch_is_reported);
   return CHECK_DONE();
 }

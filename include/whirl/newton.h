@@ -10,6 +10,8 @@ typedef struct {
   int iterations;      /* Newton steps taken */
   int residual_evals;  /* including those of the Jacobians */
   int jacobian_evals;
+  int factorizations;  /* banded LU factorisations (= jacobian_evals) */
+  int chord_steps;     /* of the iterations, those with earlier factors (modified Newton) */
   double residual;     /* final max-norm of F */
   double omega;        /* max_i |F_i| / (eps sum_j |J_ij| |y_j|) at the last Jacobian:
                           F in units of its rounding floor (0: no Jacobian taken) */
@@ -38,7 +40,12 @@ int whirl_newton_solve(whirl_newton *nw, whirl_resfn f, whirl_jacfn jacobian, vo
                        double *y, double ftol, double ytol, int maxit,
                        whirl_newton_stats *stats);
 
-/* The factored Jacobian of the last solve (for stability, bordering). */
+/* The factored Jacobian of the last solve (for stability, bordering): of
+ * its last Jacobian evaluation, which may be of an earlier iterate or an
+ * earlier solve (chord steps, below). */
 whirl_band *whirl_newton_jacobian(whirl_newton *nw);
+
+/* Drop the kept factors: the next solve starts with a Jacobian. */
+void whirl_newton_forget(whirl_newton *nw);
 
 #endif

@@ -2,12 +2,16 @@
  * walked along Sp with step subdivision. */
 #include "whirl/steady.h"
 
+#include <complex.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "whirl/bordered.h"
 #include "whirl/error.h"
+#include "whirl/linear.h"
+#include "whirl/vec.h"
 
 struct whirl_steady {
   whirl_rod *rod;
@@ -17,7 +21,11 @@ struct whirl_steady {
   double *y, *yp, *trial;
   double *tan;    /* dy/d ln Sp at the current state (tangent predictor) */
   int tan_ok;     /* tan belongs to the current state */
+  double *past[2]; /* the two states before the current one on the walk, */
+  double mu_past[2]; /* at ln Sp = mu_past[k] (the extrapolating predictor) */
+  int npast;       /* how many of them belong to the walk (0 .. 2) */
   whirl_newton_stats total, last;
+  double psi, ecc; /* the clamp's tilt and the anchor's offset (the linear guess) */
 };
 
 /* Residual tolerance (forces per length in units of kappa/L^3, and strains)
@@ -59,12 +67,17 @@ whirl_steady *whirl_steady_alloc(const whirl_rod_params *p)
     st->yp = calloc((size_t)st->n, sizeof *st->yp);
     st->trial = malloc((size_t)st->n * sizeof *st->trial);
     st->tan = malloc((size_t)st->n * sizeof *st->tan);
+    st->past[0] = malloc((size_t)st->n * sizeof *st->past[0]);
+    st->past[1] = malloc((size_t)st->n * sizeof *st->past[1]);
   }
-  if (!st->rod || !st->nw || !st->y || !st->yp || !st->trial || !st->tan) {
+  if (!st->rod || !st->nw || !st->y || !st->yp || !st->trial || !st->tan || !st->past[0] ||
+      !st->past[1]) {
     whirl_steady_free(st);
     return NULL;
   }
   whirl_rod_straight(st->rod, st->y);
+  st->psi = p->psi;
+  st->ecc = p->ecc;
   return st;
 }
 
@@ -77,6 +90,8 @@ void whirl_steady_free(whirl_steady *st)
     free(st->yp);
     free(st->trial);
     free(st->tan);
+    free(st->past[0]);
+    free(st->past[1]);
     free(st);
   }
 }
@@ -100,34 +115,335 @@ static void tangent(whirl_steady *st, double omega)
   st->tan_ok = whirl_band_solve(whirl_newton_jacobian(st->nw), st->tan) == WHIRL_OK;
 }
 
-/* One Newton solve at sp from the current state, predicted along the
- * tangent when there is one (pred = 1); the state moves on success. */
+static void add_stats(whirl_steady *st, const whirl_newton_stats *s)
+{
+  st->total.iterations += s->iterations;
+  st->total.residual_evals += s->residual_evals;
+  st->total.jacobian_evals += s->jacobian_evals;
+  st->total.factorizations += s->factorizations;
+  st->total.chord_steps += s->chord_steps;
+  st->total.residual = s->residual;
+  st->total.omega = s->omega;
+  st->last = *s;
+}
+
+/* The predictor at ln Sp = mu from the current state y (at mu0 = ln st->sp):
+ * the polynomial through y and the walk's states before it (quadratic with
+ * two, the secant with one: no solve, and second order in the step), or
+ * with none the tangent (one solve with the factors at hand).  A past state
+ * is used only if the step reaches no more than PREDICT_REACH times its
+ * distance from y in ln Sp: farther, the extrapolation amplifies the
+ * states' Newton errors (and after a subdivided step, the past states lie
+ * close together). */
+#define PREDICT_REACH 4.0
+static void predict(whirl_steady *st, double sp, double *out)
+{
+  const int n = st->n;
+  const double mu = log(sp), m0 = log(st->sp), h = mu - m0;
+  /* the past states used: those within PREDICT_REACH steps of the way */
+  int k = 0;
+  while (k < st->npast && fabs(m0 - st->mu_past[k]) * PREDICT_REACH >= fabs(h)) {
+    k++;
+  }
+  if (k == 0) {
+    for (int i = 0; i < n; i++) {
+      out[i] = st->y[i] + (st->tan_ok ? h * st->tan[i] : 0);
+    }
+    return;
+  }
+  const double m1 = st->mu_past[0], *y1 = st->past[0];
+  if (k == 1) {
+    const double a = h / (m0 - m1);
+    for (int i = 0; i < n; i++) {
+      out[i] = st->y[i] + a * (st->y[i] - y1[i]);
+    }
+    return;
+  }
+  const double m2 = st->mu_past[1], *y2 = st->past[1];
+  /* Lagrange weights of the three nodes at mu */
+  const double l0 = (mu - m1) * (mu - m2) / ((m0 - m1) * (m0 - m2));
+  const double l1 = (mu - m0) * (mu - m2) / ((m1 - m0) * (m1 - m2));
+  const double l2 = (mu - m0) * (mu - m1) / ((m2 - m0) * (m2 - m1));
+  for (int i = 0; i < n; i++) {
+    out[i] = l0 * st->y[i] + l1 * y1[i] + l2 * y2[i];
+  }
+}
+
+/* One Newton solve at sp from the current state, predicted (pred = 1) by
+ * predict(); the state moves on success. */
 static int solve_at(whirl_steady *st, double sp, int pred)
 {
   steady_ctx c = {st, sp};
   whirl_newton_stats s = {0};
-  const double h = st->sp > 0 ? log(sp / st->sp) : 0;
-  for (int i = 0; i < st->n; i++) {
-    st->trial[i] = st->y[i] + (pred && st->tan_ok ? h * st->tan[i] : 0);
+  if (pred && st->sp > 0) {
+    predict(st, sp, st->trial);
+  } else {
+    memcpy(st->trial, st->y, (size_t)st->n * sizeof *st->trial);
   }
   int rc = whirl_newton_solve(st->nw, steady_residual, steady_jacobian, &c, st->trial, STEADY_FTOL, STEADY_YTOL,
                               STEADY_MAXIT, &s);
-  st->total.iterations += s.iterations;
-  st->total.residual_evals += s.residual_evals;
-  st->total.jacobian_evals += s.jacobian_evals;
-  st->total.residual = s.residual;
-  st->total.omega = s.omega;
-  st->last = s;
+  add_stats(st, &s);
   if (rc == WHIRL_OK) {
+    if (!pred || st->sp == 0) {
+      st->npast = 0;
+    } else if (fabs(log(sp / st->sp)) > 1e-9) { /* y joins the past (not a mere re-solve) */
+      double *t = st->past[1];
+      st->past[1] = st->past[0];
+      st->mu_past[1] = st->mu_past[0];
+      st->past[0] = t;
+      memcpy(t, st->y, (size_t)st->n * sizeof *t);
+      st->mu_past[0] = log(st->sp);
+      st->npast = st->npast < 2 ? st->npast + 1 : 2;
+    }
     memcpy(st->y, st->trial, (size_t)st->n * sizeof *st->y);
     st->sp = sp;
-    if (pred && s.jacobian_evals > 0) {
+    st->tan_ok = 0;
+    if (pred && st->npast == 0) {
       tangent(st, sp);
-    } else {
-      st->tan_ok = 0;
     }
   }
   return rc;
+}
+
+/* The linear model's shape at sp (Machin's W(s), whirl/linear.h) as the
+ * rod's unknowns, into y: node i at the transverse position W(s_i) (in the
+ * clamp's azimuth, that of the straight rod) and at the height that keeps
+ * every edge of length ds; tensions and material angles 0.  Returns 0, or
+ * -1 if the linear problem has no solution there. */
+static int linear_guess(whirl_steady *st, double sp, double *y)
+{
+  whirl_linear lin;
+  if (whirl_linear_solve(&lin, sp, st->psi, st->ecc) != WHIRL_OK) {
+    whirl_error_clear(); /* no guess: the caller goes from the straight rod */
+    return -1;
+  }
+  whirl_rod_straight(st->rod, y);
+  const int nb = whirl_rod_block(st->rod), nn = st->n / nb;
+  const double ds = 1.0 / nn;
+  double x0[3], t0[3]; /* the anchor and the clamped tangent: y_b = x_0 + (b + 1) ds t_0 */
+  for (int d = 0; d < 3; d++) {
+    x0[d] = 2 * y[d] - y[nb + d];
+    t0[d] = (y[d] - x0[d]) / ds;
+  }
+  /* the clamp's azimuth: of the tilt, or of the anchor when psi = 0 */
+  const double az = hypot(t0[0], t0[1]) > 0 ? atan2(t0[1], t0[0]) : atan2(x0[1], x0[0]);
+  const double c = cos(az), sn = sin(az);
+  double prev[3] = {x0[0], x0[1], x0[2]};
+  for (int b = 0; b < nn; b++) {
+    double complex w[4];
+    whirl_linear_eval(&lin, (b + 1) * ds, w);
+    double *x = y + nb * b;
+    /* W is measured from the axis in the clamp's frame (W(0) = E) */
+    x[0] = c * creal(w[0]) - sn * cimag(w[0]);
+    x[1] = sn * creal(w[0]) + c * cimag(w[0]);
+    const double dx = x[0] - prev[0], dy = x[1] - prev[1];
+    x[2] = prev[2] + sqrt(fmax(ds * ds - dx * dx - dy * dy, 0.01 * ds * ds));
+    if (!(isfinite(x[0]) && isfinite(x[1]))) {
+      return -1;
+    }
+    memcpy(prev, x, sizeof prev);
+  }
+  return 0;
+}
+
+/* The first state at sp: Newton from the linear model's shape, kept if it
+ * converges within LINEAR_MAXIT and no node ends farther than LINEAR_NEAR
+ * (over L) from its linear position (the same branch as the walk from
+ * small Sp: at psi 15 the rod and the linear shape differ by ~1e-3 L;
+ * another state at the same Sp, past a fold of the branch, differs by
+ * ~0.1 L or more).  Returns 0, or -1 (the state and the statistics of the
+ * attempt counted, the state unchanged). */
+#define LINEAR_MAXIT 12
+#define LINEAR_NEAR 0.02
+static int from_linear(whirl_steady *st, double sp)
+{
+  if (linear_guess(st, sp, st->trial) != 0) {
+    return -1;
+  }
+  double *guess = malloc((size_t)st->n * sizeof *guess);
+  if (guess == NULL) {
+    return -1;
+  }
+  memcpy(guess, st->trial, (size_t)st->n * sizeof *guess);
+  steady_ctx c = {st, sp};
+  whirl_newton_stats s = {0};
+  int rc = whirl_newton_solve(st->nw, steady_residual, steady_jacobian, &c, st->trial, STEADY_FTOL,
+                              STEADY_YTOL, LINEAR_MAXIT, &s);
+  add_stats(st, &s);
+  const int nb = whirl_rod_block(st->rod);
+  double far = 0;
+  for (int i = 0; rc == WHIRL_OK && i < st->n; i++) {
+    if (i % nb < 3) {
+      far = fmax(far, fabs(st->trial[i] - guess[i]));
+    }
+  }
+  free(guess);
+  if (rc != WHIRL_OK || !(far <= LINEAR_NEAR)) {
+    whirl_error_clear(); /* the caller goes from the straight rod */
+    return -1;
+  }
+  memcpy(st->y, st->trial, (size_t)st->n * sizeof *st->y);
+  st->sp = sp;
+  st->npast = 0;
+  tangent(st, sp);
+  return 0;
+}
+
+/* ---- a fold of the branch ahead ---------------------------------------
+ * When the walk cannot go on, the branch of steady states may turn back
+ * (a fold in Sp, as at psi 80, E 0.04 with twist near Sp = 1.04e4): there
+ * is then no state beyond on this branch, whatever the step.  The probe
+ * follows the branch from the current state by pseudo-arclength steps in
+ * (y, ln Sp) (the equations of whirl/continuation.h, its own small copy:
+ * only this failure path runs it) until ln Sp passes the target (no fold:
+ * the walk's failure is its own) or decreases (a fold; its Sp, the largest
+ * reached, into *sp_fold).  Returns 1 on a fold, 0 otherwise. */
+#define PROBE_STEPS 80
+typedef struct {
+  whirl_steady *st;
+  whirl_bordered *bd;
+  double *t, *z, *y0, *r1, *yc;
+  int nw; /* weight of the y part of the arclength: the nodes */
+} probe;
+
+/* [R_y R_mu] at (y, mu) into bd->a and bd->c, R into st->trial. */
+static int probe_build(probe *pr, const double *y, double mu)
+{
+  whirl_steady *st = pr->st;
+  const double om = exp(mu);
+  if (whirl_rod_jacobian(st->rod, om, 0, y, st->yp, pr->bd->a) != 0 ||
+      whirl_rod_rate_column(st->rod, om, 1, y, st->yp, st->trial, pr->r1) != 0) {
+    return -1;
+  }
+  for (int i = 0; i < st->n; i++) {
+    pr->bd->c[i] = om * pr->r1[i];
+  }
+  return 0;
+}
+
+/* The unit tangent at (y, mu) oriented along the previous pr->t (or +mu
+ * when first), into pr->t (n + 1 entries, ln Sp last). */
+static int probe_tangent(probe *pr, const double *y, double mu, int first)
+{
+  const int n = pr->st->n;
+  if (probe_build(pr, y, mu) != 0) {
+    return -1;
+  }
+  for (int i = 0; i < n; i++) {
+    pr->bd->d[i] = first ? 0 : pr->t[i] / pr->nw;
+    pr->z[i] = 0;
+  }
+  pr->bd->e = first ? 1 : pr->t[n];
+  pr->z[n] = 1;
+  if (whirl_bordered_factor(pr->bd) != WHIRL_OK || whirl_bordered_solve(pr->bd, pr->z) != WHIRL_OK) {
+    return -1;
+  }
+  double nrm = pr->z[n] * pr->z[n];
+  for (int i = 0; i < n; i++) {
+    nrm += pr->z[i] * pr->z[i] / pr->nw;
+  }
+  nrm = sqrt(nrm);
+  for (int i = 0; i <= n; i++) {
+    pr->t[i] = pr->z[i] / nrm;
+  }
+  return isfinite(nrm) && nrm > 0 ? 0 : -1;
+}
+
+/* Corrector from (y0, mu0) along pr->t by ds: the point into (pr->yc, *mu). */
+static int probe_correct(probe *pr, double mu0, double ds, double *mu)
+{
+  const int n = pr->st->n;
+  for (int i = 0; i < n; i++) {
+    pr->yc[i] = pr->y0[i] + ds * pr->t[i];
+  }
+  *mu = mu0 + ds * pr->t[n];
+  for (int it = 0; it < 12; it++) {
+    if (probe_build(pr, pr->yc, *mu) != 0) {
+      return -1;
+    }
+    double arc = pr->t[n] * (*mu - mu0) - ds;
+    for (int i = 0; i < n; i++) {
+      arc += pr->t[i] * (pr->yc[i] - pr->y0[i]) / pr->nw;
+      pr->bd->d[i] = pr->t[i] / pr->nw;
+      pr->z[i] = -pr->st->trial[i];
+    }
+    pr->bd->e = pr->t[n];
+    pr->z[n] = -arc;
+    if (whirl_bordered_factor(pr->bd) != WHIRL_OK || whirl_bordered_solve(pr->bd, pr->z) != WHIRL_OK) {
+      return -1;
+    }
+    for (int i = 0; i < n; i++) {
+      pr->yc[i] += pr->z[i];
+    }
+    *mu += pr->z[n];
+    const double step = whirl_vec_norm_inf(pr->z, n + 1);
+    if (!isfinite(step)) {
+      return -1;
+    }
+    if (step <= 1e-10 * (1 + whirl_vec_norm_inf(pr->yc, n))) {
+      return 0;
+    }
+  }
+  return -1;
+}
+
+static int fold_ahead(whirl_steady *st, double target, double *sp_fold)
+{
+  const int n = st->n, bw = whirl_rod_bandwidth(st->rod);
+  probe pr = {st, whirl_bordered_alloc(n, bw, bw), malloc((size_t)(n + 1) * sizeof(double)),
+              malloc((size_t)(n + 1) * sizeof(double)), malloc((size_t)n * sizeof(double)),
+              malloc((size_t)n * sizeof(double)), malloc((size_t)n * sizeof(double)),
+              n / whirl_rod_block(st->rod)};
+  int fold = 0;
+  double mu0 = log(st->sp), top = mu0, ds = 0.01;
+  double sa[3] = {0, 0, 0}, ma[3] = {mu0, mu0, mu0}; /* the last points: arclength, ln Sp */
+  int np = 1;
+  const double mu1 = log(target);
+  if (pr.bd && pr.t && pr.z && pr.y0 && pr.r1 && pr.yc && probe_tangent(&pr, st->y, mu0, 1) == 0) {
+    memcpy(pr.y0, st->y, (size_t)n * sizeof *pr.y0);
+    for (int k = 0; k < PROBE_STEPS && ds > 1e-8; k++) {
+      double mu;
+      if (probe_correct(&pr, mu0, ds, &mu) != 0 || probe_tangent(&pr, pr.yc, mu, 0) != 0) {
+        ds /= 2;
+        continue;
+      }
+      if (mu > mu1) {
+        break; /* past the target: no fold on the way */
+      }
+      sa[0] = sa[1];
+      ma[0] = ma[1];
+      sa[1] = sa[2];
+      ma[1] = ma[2];
+      sa[2] += ds;
+      ma[2] = mu;
+      np++;
+      if (pr.t[n] < 0 && mu < top) { /* ln Sp turned back: the fold is near the middle point */
+        fold = 1;
+        if (np >= 3) { /* the vertex of the parabola through the three */
+          const double d1 = (ma[1] - ma[0]) / (sa[1] - sa[0]), d2 = (ma[2] - ma[1]) / (sa[2] - sa[1]);
+          const double c2 = (d2 - d1) / (sa[2] - sa[0]);
+          if (c2 < 0) {
+            const double sv = 0.5 * (sa[0] + sa[1]) - d1 / (2 * c2);
+            top = fmax(top, ma[1] + d2 * (sv - sa[1]) + c2 * (sv - sa[1]) * (sv - sa[2]));
+          }
+        }
+        break;
+      }
+      top = fmax(top, mu);
+      mu0 = mu;
+      memcpy(pr.y0, pr.yc, (size_t)n * sizeof *pr.y0);
+      ds *= 1.5;
+    }
+  }
+  whirl_error_clear(); /* the probe's own failures only end it */
+  *sp_fold = exp(top);
+  whirl_bordered_free(pr.bd);
+  free(pr.t);
+  free(pr.z);
+  free(pr.y0);
+  free(pr.r1);
+  free(pr.yc);
+  return fold;
 }
 
 /* Newton converges at the residual's rounding floor (whirl/newton.h), so
@@ -143,14 +459,19 @@ int whirl_steady_goto(whirl_steady *st, double sp)
   if (!(sp > 0 && isfinite(sp))) {
     WHIRL_FAIL(WHIRL_EINVAL, "steady: Sp = %g must be finite and > 0", sp);
   }
+  if (st->sp == 0 && from_linear(st, sp) == 0) {
+    return WHIRL_OK;
+  }
   if (st->sp == 0) { /* from the straight rod, at a small Sp first */
+    whirl_rod_straight(st->rod, st->y);
     const double s0 = fmin(sp, 1.0);
     if (solve_at(st, s0, 1) != WHIRL_OK) {
       return whirl_error_cause(WHIRL_ENUMERIC, "steady: no solution from the straight rod at Sp = %g",
                                s0);
     }
   }
-  double step = log(sp / st->sp), done = 0;
+  /* the same expression as left below: the last step's target is sp itself */
+  double step = log(sp) - log(st->sp), done = 0;
   const double first = fabs(step);
   /* at most a factor 4 in Sp per solve: the shape changes like Sp^(1/4) */
   if (fabs(step) > log(4.0)) {
@@ -167,6 +488,13 @@ int whirl_steady_goto(whirl_steady *st, double sp)
     }
     whirl_error_clear(); /* retried with a smaller step (or reported below) */
     step = h / 4;
+    double spf;
+    if (fabs(step) < 1e-4 * fmax(first, 1e-3) && fold_ahead(st, target, &spf)) {
+      WHIRL_FAIL(WHIRL_ENUMERIC,
+                 "steady: the branch of steady states folds back at Sp = %.7g (Sp turns there: "
+                 "no state at Sp = %.6g on this branch; whirl continue follows it around the fold)",
+                 spf, target);
+    }
     if (fabs(step) < 1e-4 * fmax(first, 1e-3)) {
       WHIRL_FAIL(WHIRL_ENUMERIC,
                  "steady: Newton failed at Sp = %.6g coming from Sp = %.6g (max residual %.3g); "
@@ -204,6 +532,7 @@ int whirl_steady_pinned(whirl_steady *st, double sp, const double m[3])
   }
   st->sp = sp;
   st->tan_ok = 0;
+  st->npast = 0;
   /* the couple from 0 to m in fractions a: Newton from the last state,
    * the step quartered when a solve fails and grown by 1.5 after success */
   double a = 0, h = 1;

@@ -28,7 +28,8 @@ struct whirl_newton {
   int n;
   whirl_band *jac;
   double *r, *rt, *yt, *dy, *work;
-  double *w; /* 1 / floor_i of the current Jacobian: the line search's weights */
+  double *w; /* 1 / floor_i of the factored Jacobian: the line search's weights */
+  int have;  /* jac holds factors (of an earlier iterate or solve) */
 };
 
 whirl_newton *whirl_newton_alloc(int n, int kl, int ku)
@@ -121,8 +122,29 @@ static double wnorm_inf(const double *v, const double *w, int n)
   return m;
 }
 
-/* One loop on purpose: the line search, the two stopping tests and the
- * statistics share the iterate, the residual and the factors of one step. */
+/* Chord steps (modified Newton): the factors of an earlier Jacobian, of this
+ * solve or of the one before (a neighbouring problem: the next Sp of a
+ * walk), are reused as long as they contract.  A chord step passes if it
+ * lowers the merits of the line search below by CHORD_THETA (in the 2-norm
+ * of F, or in the floor-weighted norm without raising max|F| more than
+ * twofold), or reaches the floor; otherwise the step is not taken and the
+ * Jacobian is evaluated at the current iterate.  A passed chord step whose
+ * length is more than CHORD_RATE times the previous one's (slow linear
+ * contraction) also has the next iteration evaluate the Jacobian.  After a
+ * full Newton step the next iteration tries a chord step first: near the
+ * solution Newton's own next step is O(|dy|^2), and the chord's contraction
+ * rate is O(|dy|) (the Jacobian's change over the step).  Measured on the
+ * rod, N = 100, psi 15: a steady state from the state at Sp x 0.8 took 3
+ * Jacobians and LU factorisations with fresh ones every iteration, 0 .. 1
+ * with reuse; the sweep of tests/bench_rod.c 309 -> (design.md). */
+#define CHORD_THETA 0.5
+#define CHORD_RATE 0.25
+
+void whirl_newton_forget(whirl_newton *nw) { nw->have = 0; }
+
+/* One loop on purpose: the line search, the two stopping tests, the chord
+ * steps and the statistics share the iterate, the residual and the factors
+ * of one step. */
 int whirl_newton_solve(whirl_newton *nw, whirl_resfn f, whirl_jacfn jacobian, void *ctx,
                        double *y, double ftol, double ytol, int maxit,
                        whirl_newton_stats *stats)
@@ -135,6 +157,8 @@ int whirl_newton_solve(whirl_newton *nw, whirl_resfn f, whirl_jacfn jacobian, vo
     WHIRL_FAIL(WHIRL_ENUMERIC, "Newton: residual not finite at the initial guess");
   }
   double fn = whirl_vec_norm_inf(nw->r, n);
+  int fresh = 0;        /* the factors are of the Jacobian at y */
+  double prev = -1;     /* the last chord step's length (-1: none since the factors) */
   while (fn > ftol) {
     if (s.iterations >= maxit) {
       if (stats) {
@@ -146,20 +170,29 @@ int whirl_newton_solve(whirl_newton *nw, whirl_resfn f, whirl_jacfn jacobian, vo
                  "rounding floor)",
                  maxit, fn, s.omega);
     }
-    if (jacobian != NULL) {
-      st = jacobian(ctx, y, nw->jac) == 0 ? WHIRL_OK
-                                          : whirl_error_set(WHIRL_ENUMERIC, "Newton: Jacobian failed");
+    if (!nw->have) {
+      if (jacobian != NULL) {
+        st = jacobian(ctx, y, nw->jac) == 0
+                 ? WHIRL_OK
+                 : whirl_error_set(WHIRL_ENUMERIC, "Newton: Jacobian failed");
+      } else {
+        st = whirl_band_dq_jacobian(nw->jac, f, ctx, y, nw->r, nw->work);
+        s.residual_evals += nw->jac->kl + nw->jac->ku + 1;
+      }
+      if (st != WHIRL_OK) {
+        return st;
+      }
+      s.jacobian_evals++;
+      s.omega = floor_weights(nw->jac, y, nw->r, nw->w);
+      if ((st = whirl_band_factor(nw->jac)) != WHIRL_OK) { /* factored either way: */
+        return st;                                         /* whirl_newton_jacobian */
+      }
+      s.factorizations++;
+      nw->have = 1;
+      fresh = 1;
+      prev = -1;
     } else {
-      st = whirl_band_dq_jacobian(nw->jac, f, ctx, y, nw->r, nw->work);
-      s.residual_evals += nw->jac->kl + nw->jac->ku + 1;
-    }
-    if (st != WHIRL_OK) {
-      return st;
-    }
-    s.jacobian_evals++;
-    s.omega = floor_weights(nw->jac, y, nw->r, nw->w);
-    if ((st = whirl_band_factor(nw->jac)) != WHIRL_OK) { /* factored either way: */
-      return st;                                         /* whirl_newton_jacobian */
+      s.omega = wnorm_inf(nw->r, nw->w, n); /* the weights of the factored Jacobian */
     }
     if (s.omega <= CONVERGED_OMEGA) {
       break; /* F is at its rounding floor: no step can lower it */
@@ -169,7 +202,14 @@ int whirl_newton_solve(whirl_newton *nw, whirl_resfn f, whirl_jacfn jacobian, vo
     }
     whirl_band_solve(nw->jac, nw->dy);
     const double full = whirl_vec_norm_inf(nw->dy, n);
-    if (full <= ytol * (1 + whirl_vec_norm_inf(y, n))) { /* the step is below the tolerance */
+    if (!isfinite(full) && !fresh) {
+      nw->have = 0; /* stale factors gone singular: a Jacobian at y */
+      continue;
+    }
+    /* the step is below the tolerance; a chord step only if the factors
+     * contracted (prev >= 0: a passed chord step since they were made,
+     * rate <= CHORD_RATE), the error then being below the step */
+    if (full <= ytol * (1 + whirl_vec_norm_inf(y, n)) && (fresh || prev >= 0)) {
       for (int i = 0; i < n; i++) {
         y[i] += nw->dy[i];
       }
@@ -178,13 +218,39 @@ int whirl_newton_solve(whirl_newton *nw, whirl_resfn f, whirl_jacfn jacobian, vo
       s.residual_evals++;
       break;
     }
+    const double f2 = norm2sq(nw->r, n), w2 = wnorm2sq(nw->r, nw->w, n);
+    if (!fresh) { /* a chord step: taken if it contracts, else a Jacobian at y */
+      for (int i = 0; i < n; i++) {
+        nw->yt[i] = y[i] + nw->dy[i];
+      }
+      st = f(ctx, nw->yt, nw->rt);
+      s.residual_evals++;
+      const double th2 = CHORD_THETA * CHORD_THETA;
+      if (st == 0 && (norm2sq(nw->rt, n) <= th2 * f2 ||
+                      (wnorm2sq(nw->rt, nw->w, n) <= th2 * w2 &&
+                       whirl_vec_norm_inf(nw->rt, n) <= 2 * fn) ||
+                      wnorm_inf(nw->rt, nw->w, n) <= CONVERGED_OMEGA)) {
+        s.iterations++;
+        s.chord_steps++;
+        memcpy(y, nw->yt, (size_t)n * sizeof *y);
+        memcpy(nw->r, nw->rt, (size_t)n * sizeof *nw->r);
+        fn = whirl_vec_norm_inf(nw->r, n);
+        if (prev >= 0 && full > CHORD_RATE * prev) {
+          nw->have = 0; /* slow contraction: a Jacobian next */
+        }
+        prev = full;
+      } else {
+        nw->have = 0;
+      }
+      continue;
+    }
     /* backtracking: a trial point passes if it lowers the 2-norm of F, or
      * the 2-norm in units of the rows' floors without raising max|F| more
      * than twofold, or is at the floor */
-    const double f2 = norm2sq(nw->r, n), w2 = wnorm2sq(nw->r, nw->w, n);
-    double alpha = 1;
+    double alpha = 1, taken = 0;
     int accepted = 0;
     for (int ls = 0; ls < 12 && !accepted; ls++, alpha *= 0.5) {
+      taken = alpha;
       for (int i = 0; i < n; i++) {
         nw->yt[i] = y[i] + alpha * nw->dy[i];
       }
@@ -211,6 +277,10 @@ int whirl_newton_solve(whirl_newton *nw, whirl_resfn f, whirl_jacfn jacobian, vo
     memcpy(y, nw->yt, (size_t)n * sizeof *y);
     memcpy(nw->r, nw->rt, (size_t)n * sizeof *nw->r);
     fn = whirl_vec_norm_inf(nw->r, n);
+    fresh = 0;
+    if (taken < 1) { /* a damped step: far from the solution, a Jacobian next */
+      nw->have = 0;
+    }
   }
   if (stats) {
     *stats = s;
