@@ -20,6 +20,7 @@ typedef struct {
   whirl_bordered *bd; /* [R_y R_mu; t_y/nw t_mu] */
   double *y, *ty, *yp0, *r, *r1, *dz, *dtz, *yn, *tyn;
   double mu, tmu, tmun;
+  int fact; /* bd holds the factors of the last corrector's matrix (its border (ty, tmu)) */
 } cont;
 
 /* Newton tolerances as in whirl/steady.c; the step test absorbs the
@@ -52,6 +53,7 @@ static int corrector(cont *c, const double *y0, double mu0, const double *ty, do
     c->yn[i] = y0[i] + ds * ty[i];
   }
   *mun = mu0 + ds * tmu;
+  c->fact = 0;
   for (int it = 1; it <= CONT_MAXIT; it++) {
     if (build(c, c->yn, *mun) != WHIRL_OK) {
       return -1;
@@ -77,20 +79,29 @@ static int corrector(cont *c, const double *y0, double mu0, const double *ty, do
     if (!isfinite(step)) {
       return -1;
     }
-    if (step <= CONT_YTOL * (1 + whirl_vec_norm_inf(c->yn, n)) ||
-        (fres <= CONT_FTOL && step < 1e-8)) {
+    if (step <= CONT_YTOL * (1 + whirl_vec_norm_inf(c->yn, n))) {
+      c->fact = 1; /* factored one step of <= CONT_YTOL from the solution: the tangent's */
+      return it;
+    }
+    if (fres <= CONT_FTOL && step < 1e-8) {
       return it;
     }
   }
   return -1;
 }
 
-/* Unit tangent at (y, mu), oriented along (tp, tmup) (or +mu if tp = NULL). */
+/* Unit tangent at (y, mu), oriented along (tp, tmup) (or +mu if tp = NULL).
+ * With reuse, (y, mu) is the corrector's solution along (tp, tmup): when
+ * it converged on a step below CONT_YTOL, its last factors (of the matrix
+ * [R_y R_mu; tp'/nw tmup] at the iterate one such step from y) are the
+ * tangent's matrix already, to that step's relative size; no Jacobian is
+ * built.  One Jacobian and LU fewer per point (of ~4.3). */
 static int tangent(cont *c, const double *y, double mu, const double *tp, double tmup,
-                   double *t, double *tmu)
+                   double *t, double *tmu, int reuse)
 {
   const int n = c->n;
-  if (build(c, y, mu) != WHIRL_OK) {
+  reuse = reuse && tp != NULL && c->fact;
+  if (!reuse && build(c, y, mu) != WHIRL_OK) {
     return WHIRL_ENUMERIC;
   }
   for (int i = 0; i < n; i++) {
@@ -99,10 +110,14 @@ static int tangent(cont *c, const double *y, double mu, const double *tp, double
   }
   c->bd->e = tp ? tmup : 1;
   c->dz[n] = 1;
-  int st = whirl_bordered_factor(c->bd);
-  if (st != WHIRL_OK) {
-    return st;
+  if (!reuse) {
+    c->fact = 0;
+    int st = whirl_bordered_factor(c->bd);
+    if (st != WHIRL_OK) {
+      return st;
+    }
   }
+  c->fact = 0; /* the next corrector's border differs */
   whirl_bordered_solve(c->bd, c->dz);
   double nrm = c->dz[n] * c->dz[n];
   for (int i = 0; i < n; i++) {
@@ -152,7 +167,7 @@ static int refine_fold(cont *c, double sb, double ga, double gb, whirl_branch_fn
     const double sm = (sa * gb - sb * ga) / (gb - ga);
     double tm;
     if (corrector(c, c->y, c->mu, c->ty, c->tmu, sm, &mu) < 0 ||
-        tangent(c, c->yn, mu, c->ty, c->tmu, c->tyn, &tm) != WHIRL_OK) {
+        tangent(c, c->yn, mu, c->ty, c->tmu, c->tyn, &tm, 1) != WHIRL_OK) {
       return WHIRL_ENUMERIC;
     }
     const double gm = dtz_ds(c, c->yn, mu, c->tyn, tm);
@@ -238,7 +253,7 @@ int whirl_continue(const whirl_rod_params *p, double sp0, double sp1, whirl_bran
   memcpy(c.y, whirl_steady_state(sd), (size_t)c.n * sizeof *c.y);
   c.mu = log(sp0);
   const double mu1 = log(sp1);
-  st = tangent(&c, c.y, c.mu, NULL, 0, c.ty, &c.tmu);
+  st = tangent(&c, c.y, c.mu, NULL, 0, c.ty, &c.tmu, 0);
   double g = st == WHIRL_OK ? dtz_ds(&c, c.y, c.mu, c.ty, c.tmu) : 0;
   if (st == WHIRL_OK && emit(&c, c.y, c.mu, 0, fn, ctx)) {
     st = WHIRL_ENOTFOUND;
@@ -253,7 +268,7 @@ int whirl_continue(const whirl_rod_params *p, double sp0, double sp1, whirl_bran
     }
     double mun, tmn;
     const int it = corrector(&c, c.y, c.mu, c.ty, c.tmu, h, &mun);
-    if (it < 0 || tangent(&c, c.yn, mun, c.ty, c.tmu, c.tyn, &tmn) != WHIRL_OK) {
+    if (it < 0 || tangent(&c, c.yn, mun, c.ty, c.tmu, c.tyn, &tmn, 1) != WHIRL_OK) {
       s.rejected++;
       whirl_error_clear(); /* retried with a shorter step (or reported below) */
       ds = h / 2;
