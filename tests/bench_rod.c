@@ -37,8 +37,10 @@ static whirl_rod_params params(int n)
 }
 
 /* Best of reps: seconds for one steady state at Sp = 100 from the straight
- * rod (from_scratch) or from the state at Sp = 100/1.25. */
-static double steady_once(int from_scratch, int reps)
+ * rod (from_scratch) or from the state at Sp = 100/1.25; its Newton
+ * statistics (deterministic: iterations, chord steps, Jacobians = LU
+ * factorisations, residuals) into *ns. */
+static double steady_once(int from_scratch, int reps, whirl_newton_stats *ns)
 {
   double best = HUGE_VAL;
   for (int r = 0; r < reps; r++) {
@@ -47,15 +49,23 @@ static double steady_once(int from_scratch, int reps)
     if (!from_scratch) {
       whirl_steady_goto(st, 80);
     }
+    const whirl_newton_stats a = whirl_steady_stats(st);
     const double t0 = now();
     whirl_steady_goto(st, 100);
     best = fmin(best, now() - t0);
+    const whirl_newton_stats b = whirl_steady_stats(st);
+    *ns = (whirl_newton_stats){.iterations = b.iterations - a.iterations,
+                               .residual_evals = b.residual_evals - a.residual_evals,
+                               .jacobian_evals = b.jacobian_evals - a.jacobian_evals,
+                               .factorizations = b.factorizations - a.factorizations,
+                               .chord_steps = b.chord_steps - a.chord_steps,
+                               .residual = b.residual, .omega = b.omega};
     whirl_steady_free(st);
   }
   return best;
 }
 
-static double sweep(int reps)
+static double sweep(int reps, whirl_newton_stats *ns)
 {
   double best = HUGE_VAL;
   for (int r = 0; r < reps; r++) {
@@ -66,9 +76,18 @@ static double sweep(int reps)
       whirl_steady_goto(st, 0.1 * pow(1e5, i / 99.0));
     }
     best = fmin(best, now() - t0);
+    *ns = whirl_steady_stats(st);
     whirl_steady_free(st);
   }
   return best;
+}
+
+/* The counts of a steady row: "bench_counts", case "iterations/chord/jacobians/residuals". */
+static void count_row(const char *bench, const whirl_newton_stats *s)
+{
+  printf("%s_counts\tit=%d,chord=%d,jac=lu=%d,res=%d\t-\t-\t-\t-\n", bench, s->iterations,
+         s->chord_steps, s->jacobian_evals, s->residual_evals);
+  fflush(stdout);
 }
 
 /* A run from rest (rate ramped over 0.01 tau) until steady to tol. */
@@ -95,12 +114,18 @@ static double run_from_rest(int n, double sp, double t_end, double tol, whirl_dy
   return run_from_rest_ramp(n, sp, 0.01, t_end, tol, s);
 }
 
-static double continuation(void)
+static void cont_row(const char *bench, const whirl_continuation_stats *s)
+{
+  printf("%s_counts\tpoints=%d,folds=%d,it=%d,rejected=%d\t-\t-\t-\t-\n", bench, s->points,
+         s->folds, s->newton_iterations, s->rejected);
+  fflush(stdout);
+}
+
+static double continuation(whirl_continuation_stats *s)
 {
   whirl_rod_params p = params(100);
-  whirl_continuation_stats s;
   const double t0 = now();
-  whirl_continue(&p, 0.1, 1e4, NULL, NULL, &s);
+  whirl_continue(&p, 0.1, 1e4, NULL, NULL, s);
   return now() - t0;
 }
 
@@ -273,10 +298,17 @@ int main(void)
   lu_s = lu_yardstick(2000);
   printf("bench\tcase\tvalue\tunit\ttarget\tx_LU\n");
   row("lu_yardstick", "n=400,kl=ku=10", 1e6 * lu_s, "us", NAN);
-  row("rod_steady_from_neighbour", "Sp=80->100,psi=15,N=100", 1e3 * steady_once(0, 5), "ms", 0.2);
-  row("rod_steady_from_straight", "Sp=100,psi=15,N=100", 1e3 * steady_once(1, 5), "ms", 0.6);
-  row("rod_sweep_100", "Sp=0.1..1e4,N=100", 1e3 * sweep(3), "ms", 30);
-  row("rod_continuation", "Sp=0.1..1e4,N=100", 1e3 * continuation(), "ms", 50);
+  whirl_newton_stats nws;
+  row("rod_steady_from_neighbour", "Sp=80->100,psi=15,N=100", 1e3 * steady_once(0, 5, &nws), "ms",
+      0.2);
+  count_row("rod_steady_from_neighbour", &nws);
+  row("rod_steady_from_straight", "Sp=100,psi=15,N=100", 1e3 * steady_once(1, 5, &nws), "ms", 0.6);
+  count_row("rod_steady_from_straight", &nws);
+  row("rod_sweep_100", "Sp=0.1..1e4,N=100", 1e3 * sweep(3, &nws), "ms", 30);
+  count_row("rod_sweep_100", &nws);
+  whirl_continuation_stats cst;
+  row("rod_continuation", "Sp=0.1..1e4,N=100", 1e3 * continuation(&cst), "ms", 50);
+  cont_row("rod_continuation", &cst);
   whirl_dyn_stats s;
   double t = run_from_rest(100, 1000, 10, 1e-6, &s);
   row("rod_run_from_rest", "Sp=1000,N=100,steady 1e-6", t, "s", 0.25);
@@ -334,10 +366,13 @@ int main(void)
   row("rod_ida_step_torque", cas, 1e6 * ct, "us", NAN);
   row("rod_ida_torque_over_speed_step", "Sp=90->100,N=100", ct / cs, "-", 1.5);
   twist = 1;
-  row("rod_twist_steady_from_neighbour", "Sp=80->100,psi=15,N=100", 1e3 * steady_once(0, 5), "ms",
-      0.4);
-  row("rod_twist_sweep_100", "Sp=0.1..1e4,N=100", 1e3 * sweep(1), "ms", 60);
-  row("rod_twist_continuation", "Sp=0.1..1e4,N=100", 1e3 * continuation(), "ms", 100);
+  row("rod_twist_steady_from_neighbour", "Sp=80->100,psi=15,N=100", 1e3 * steady_once(0, 5, &nws),
+      "ms", 0.4);
+  count_row("rod_twist_steady_from_neighbour", &nws);
+  row("rod_twist_sweep_100", "Sp=0.1..1e4,N=100", 1e3 * sweep(1, &nws), "ms", 60);
+  count_row("rod_twist_sweep_100", &nws);
+  row("rod_twist_continuation", "Sp=0.1..1e4,N=100", 1e3 * continuation(&cst), "ms", 100);
+  cont_row("rod_twist_continuation", &cst);
   t = run_from_rest(100, 1000, 10, 1e-6, &s);
   row("rod_twist_run_from_rest", "Sp=1000,N=100,steady 1e-6", t, "s", 0.4);
   row("rod_twist_run_from_rest_steps", "Sp=1000,N=100", (double)s.dae.steps, "-", NAN);

@@ -13,6 +13,13 @@
 #include "whirl/linear.h"
 #include "whirl/vec.h"
 
+/* The predictor's order: quadratic.  Measured (the sweep of tests/bench_rod.c,
+ * callgrind instructions): secant 209e6, quadratic 199e6, cubic 195e6; the
+ * first chord step from the guess, not the guess, is what the iterations
+ * of a point are spent on (the walk's Sp steps of 12 %: guess errors 1e-5 ..
+ * 2e-3, chord contraction ~0.2 a step). */
+#define NPAST 2
+
 struct whirl_steady {
   whirl_rod *rod;
   whirl_newton *nw;
@@ -21,9 +28,9 @@ struct whirl_steady {
   double *y, *yp, *trial;
   double *tan;    /* dy/d ln Sp at the current state (tangent predictor) */
   int tan_ok;     /* tan belongs to the current state */
-  double *past[2]; /* the two states before the current one on the walk, */
-  double mu_past[2]; /* at ln Sp = mu_past[k] (the extrapolating predictor) */
-  int npast;       /* how many of them belong to the walk (0 .. 2) */
+  double *past[NPAST]; /* the states before the current one on the walk, newest first, */
+  double mu_past[NPAST]; /* at ln Sp = mu_past[k] (the extrapolating predictor) */
+  int npast;       /* how many of them belong to the walk (0 .. NPAST) */
   whirl_newton_stats total, last;
   double psi, ecc; /* the clamp's tilt and the anchor's offset (the linear guess) */
 };
@@ -67,11 +74,15 @@ whirl_steady *whirl_steady_alloc(const whirl_rod_params *p)
     st->yp = calloc((size_t)st->n, sizeof *st->yp);
     st->trial = malloc((size_t)st->n * sizeof *st->trial);
     st->tan = malloc((size_t)st->n * sizeof *st->tan);
-    st->past[0] = malloc((size_t)st->n * sizeof *st->past[0]);
-    st->past[1] = malloc((size_t)st->n * sizeof *st->past[1]);
+    for (int k = 0; k < NPAST; k++) {
+      st->past[k] = malloc((size_t)st->n * sizeof *st->past[k]);
+    }
   }
-  if (!st->rod || !st->nw || !st->y || !st->yp || !st->trial || !st->tan || !st->past[0] ||
-      !st->past[1]) {
+  int ok = st->rod && st->nw && st->y && st->yp && st->trial && st->tan;
+  for (int k = 0; k < NPAST; k++) {
+    ok = ok && st->past[k];
+  }
+  if (!ok) {
     whirl_steady_free(st);
     return NULL;
   }
@@ -90,8 +101,9 @@ void whirl_steady_free(whirl_steady *st)
     free(st->yp);
     free(st->trial);
     free(st->tan);
-    free(st->past[0]);
-    free(st->past[1]);
+    for (int k = 0; k < NPAST; k++) {
+      free(st->past[k]);
+    }
     free(st);
   }
 }
@@ -151,21 +163,26 @@ static void predict(whirl_steady *st, double sp, double *out)
     }
     return;
   }
-  const double m1 = st->mu_past[0], *y1 = st->past[0];
-  if (k == 1) {
-    const double a = h / (m0 - m1);
-    for (int i = 0; i < n; i++) {
-      out[i] = st->y[i] + a * (st->y[i] - y1[i]);
-    }
-    return;
+  /* Lagrange weights at mu of the nodes m0 (y) and mu_past[0 .. k-1] */
+  double m[NPAST + 1], l[NPAST + 1];
+  m[0] = m0;
+  for (int j = 0; j < k; j++) {
+    m[j + 1] = st->mu_past[j];
   }
-  const double m2 = st->mu_past[1], *y2 = st->past[1];
-  /* Lagrange weights of the three nodes at mu */
-  const double l0 = (mu - m1) * (mu - m2) / ((m0 - m1) * (m0 - m2));
-  const double l1 = (mu - m0) * (mu - m2) / ((m1 - m0) * (m1 - m2));
-  const double l2 = (mu - m0) * (mu - m1) / ((m2 - m0) * (m2 - m1));
+  for (int j = 0; j <= k; j++) {
+    l[j] = 1;
+    for (int q = 0; q <= k; q++) {
+      if (q != j) {
+        l[j] *= (mu - m[q]) / (m[j] - m[q]);
+      }
+    }
+  }
   for (int i = 0; i < n; i++) {
-    out[i] = l0 * st->y[i] + l1 * y1[i] + l2 * y2[i];
+    double v = l[0] * st->y[i];
+    for (int j = 0; j < k; j++) {
+      v += l[j + 1] * st->past[j][i];
+    }
+    out[i] = v;
   }
 }
 
@@ -187,13 +204,15 @@ static int solve_at(whirl_steady *st, double sp, int pred)
     if (!pred || st->sp == 0) {
       st->npast = 0;
     } else if (fabs(log(sp / st->sp)) > 1e-9) { /* y joins the past (not a mere re-solve) */
-      double *t = st->past[1];
-      st->past[1] = st->past[0];
-      st->mu_past[1] = st->mu_past[0];
+      double *t = st->past[NPAST - 1];
+      for (int k = NPAST - 1; k > 0; k--) {
+        st->past[k] = st->past[k - 1];
+        st->mu_past[k] = st->mu_past[k - 1];
+      }
       st->past[0] = t;
       memcpy(t, st->y, (size_t)st->n * sizeof *t);
       st->mu_past[0] = log(st->sp);
-      st->npast = st->npast < 2 ? st->npast + 1 : 2;
+      st->npast = st->npast < NPAST ? st->npast + 1 : NPAST;
     }
     memcpy(st->y, st->trial, (size_t)st->n * sizeof *st->y);
     st->sp = sp;
