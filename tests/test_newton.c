@@ -272,6 +272,16 @@ TEST(fold_of_the_steady_branch_is_reported)
     CHECK(fabs(sp - sp_fold) <= 1e-4 * sp_fold, "the fold's Sp %.8g against %.8g", sp, sp_fold);
   }
   whirl_steady_free(st);
+  /* the continuation goes around the fold (and a second one, near Sp =
+   * 812) and stops near Sp = 830, where an edge points against the clamp's
+   * direction (the twist's reference frames are singular there, a limit of
+   * the model's frames): its message must say so, not only "no
+   * convergence" (before: "no convergence near Sp = 830.142 (arclength
+   * step 7.81e-08)") */
+  const int crc = whirl_continue(&p, 5e3, 2e4, NULL, NULL, NULL);
+  const char *cmsg = crc != WHIRL_OK ? whirl_error_message() : "";
+  CHECK(crc != WHIRL_OK && strstr(cmsg, "against the clamp's direction") != NULL,
+        "the continuation names the singular frames: '%s'", cmsg);
 }
 
 /* An equilibrated solve of a badly scaled system: rows 1e12 and 1 apart,

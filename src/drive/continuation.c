@@ -193,6 +193,43 @@ static int refine_fold(cont *c, double sb, double ga, double gb, whirl_branch_fn
   return emit(c, c->yn, mu, 1, fn, ctx) ? WHIRL_ENOTFOUND : WHIRL_OK;
 }
 
+/* With twist: min over the edges of 1 + t0.t_j (t0 the clamped tangent, the
+ * pole of the twist's reference frames, whirl/rod.h), which is 0 where an
+ * edge points against it and the frames are singular (rod.c's
+ * whirl_rod_ref_twist and whirl_rod_spin divide by it); 2 without twist.
+ * Measured where the psi 80, E 0.04 branch stops past its folds, near
+ * Sp = 830: 3.5e-4. */
+#define ANTIPOLE_NEAR 1e-2
+static double antipole(cont *c, const double *y)
+{
+  const int nb = whirl_rod_block(c->rod), nn = c->n / nb;
+  if (nb != 5) {
+    return 2;
+  }
+  double *s = c->dz; /* work: the straight rod, y_b = x_0 + (b + 1) ds t_0 */
+  whirl_rod_straight(c->rod, s);
+  double t0[3], l0 = 0;
+  for (int d = 0; d < 3; d++) {
+    t0[d] = s[nb + d] - s[d];
+    l0 += t0[d] * t0[d];
+  }
+  double worst = 2, prev[3];
+  for (int d = 0; d < 3; d++) {
+    prev[d] = 2 * s[d] - s[nb + d]; /* x_0 */
+  }
+  for (int b = 0; b < nn; b++) {
+    double e[3], le = 0, dot = 0;
+    for (int d = 0; d < 3; d++) {
+      e[d] = y[nb * b + d] - prev[d];
+      le += e[d] * e[d];
+      dot += e[d] * t0[d];
+      prev[d] = y[nb * b + d];
+    }
+    worst = fmin(worst, 1 + dot / sqrt(le * l0));
+  }
+  return worst;
+}
+
 static void cont_free(cont *c)
 {
   whirl_bordered_free(c->bd);
@@ -273,9 +310,19 @@ int whirl_continue(const whirl_rod_params *p, double sp0, double sp1, whirl_bran
       whirl_error_clear(); /* retried with a shorter step (or reported below) */
       ds = h / 2;
       if (ds < ds_min) {
-        st = whirl_error_set(WHIRL_ENUMERIC,
-                             "continue: no convergence near Sp = %.6g (arclength step %.3g)",
-                             exp(c.mu), ds);
+        const double a = antipole(&c, c.y);
+        if (a < ANTIPOLE_NEAR) {
+          st = whirl_error_set(WHIRL_ENUMERIC,
+                               "continue: no convergence near Sp = %.6g (arclength step %.3g): an "
+                               "edge points almost against the clamp's direction there (1 + t0.t "
+                               "= %.2g), where the twist's reference frames are singular "
+                               "(docs/model.md; without twist the rod has no such limit)",
+                               exp(c.mu), ds, a);
+        } else {
+          st = whirl_error_set(WHIRL_ENUMERIC,
+                               "continue: no convergence near Sp = %.6g (arclength step %.3g)",
+                               exp(c.mu), ds);
+        }
       }
       continue;
     }
