@@ -2,10 +2,13 @@
  *
  * In the frame that turns with the clamp a steady rotation is a fixed
  * point: F(y, 0; Omega = Sp) = 0 with the rod's residual (whirl/rod.h),
- * solved by Newton's method (whirl/newton.h).  A sweep walks Sp upward from
- * one solution to the next, each Newton solve started from the tangent
- * predictor y + h dy/d ln Sp (one extra solve with the last factors), and
- * subdivides a step whose Newton solve fails. */
+ * solved by Newton's method (whirl/newton.h, chord steps with the factors
+ * kept from solve to solve).  The first state comes from the linear model's
+ * shape (whirl/linear.h).  A sweep walks Sp upward from one solution to the
+ * next, each Newton solve started from the polynomial through the last
+ * three states in ln Sp (the tangent y + h dy/d ln Sp while there are
+ * fewer), and subdivides a step whose Newton solve fails; when the branch
+ * itself turns back (a fold in Sp) the failure says so. */
 #ifndef WHIRL_STEADY_H
 #define WHIRL_STEADY_H
 
@@ -24,8 +27,11 @@ double *whirl_steady_state(whirl_steady *st);
 
 /* Move the current state to Sp = sp, by Newton from the current state,
  * subdividing the way in ln Sp when a step fails (down to a ratio 1e-4 of
- * the first step).  The first call starts from the straight rod, at Sp = 1
- * or below.  On failure the message names Sp and the residual. */
+ * the first step).  The first call starts from the linear model's shape at
+ * sp (kept if Newton converges in 12 iterations to a state within 0.02 L
+ * of it), else from the straight rod, at Sp = 1 or below.  On failure the
+ * message names Sp and the residual, or, if the branch folds back before
+ * sp (found by a few pseudo-arclength steps), the Sp of the fold. */
 int whirl_steady_goto(whirl_steady *st, double sp);
 
 /* Actuation A: the steady state of the pinned rod (whirl_rod_set_pin) at
