@@ -64,10 +64,15 @@ static int steady(int segments, double psi_deg, double sp, whirl_observables *o,
       const int nb_rc = whirl_steady_goto(st, 1.25 * sp);
       const whirl_newton_stats nb = whirl_steady_last(st);
       CHECK(nb_rc == WHIRL_OK, "neighbour of N = %d psi %g Sp %g", segments, psi_deg, sp);
-      printf("measured: N %d psi %g Sp %g: %d Newton iterations from the straight rod "
-             "(last solve %d), %d from Sp x 1.25; cond_1 unscaled %.3g, equilibrated %.3g; "
-             "omega %.3g\n",
-             segments, psi_deg, sp, t.iterations, l.iterations, nb.iterations,
+      /* the issue's bound on Newton at fine N (chord steps counted): a
+       * neighbouring state in <= 8 iterations (measured 4 .. 7) */
+      CHECK(nb.iterations <= 8, "neighbour of N = %d psi %g Sp %g in %d <= 8 iterations", segments,
+            psi_deg, sp, nb.iterations);
+      printf("measured: N %d psi %g Sp %g: %d Newton iterations (%d Jacobians) from scratch "
+             "(last solve %d), %d (%d chord, %d Jacobians) from Sp x 1.25; cond_1 unscaled %.3g, "
+             "equilibrated %.3g; omega %.3g\n",
+             segments, psi_deg, sp, t.iterations, t.jacobian_evals, l.iterations, nb.iterations,
+             nb.chord_steps, nb.jacobian_evals,
              1 / jac_rcond(rod, 1.25 * sp, y, 0), 1 / jac_rcond(rod, 1.25 * sp, y, 1), nb.omega);
     }
   }

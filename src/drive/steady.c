@@ -145,9 +145,14 @@ static void add_stats(whirl_steady *st, const whirl_newton_stats *s)
  * with none the tangent (one solve with the factors at hand).  A past state
  * is used only if the step reaches no more than PREDICT_REACH times its
  * distance from y in ln Sp: farther, the extrapolation amplifies the
- * states' Newton errors (and after a subdivided step, the past states lie
- * close together). */
-#define PREDICT_REACH 4.0
+ * states' Newton errors (after a subdivided step, the past states lie
+ * close together) and the curvature's error.  1.25 takes the quadratic on
+ * a sweep's even steps and the tangent on the walk's steps growing by 1.5:
+ * measured, psi 75, N = 1600, from Sp 32 to 724 the quadratic guess failed
+ * (20 Jacobians spent), the walk to 8e4 took 52 Jacobians with reach 1.5 or
+ * more, 26 with 1.25 (41 before the chord steps); the sweep 199e6
+ * instructions either way. */
+#define PREDICT_REACH 1.25
 static void predict(whirl_steady *st, double sp, double *out)
 {
   const int n = st->n;
@@ -158,6 +163,9 @@ static void predict(whirl_steady *st, double sp, double *out)
     k++;
   }
   if (k == 0) {
+    if (!st->tan_ok) {
+      tangent(st, st->sp); /* trial (out) is its work vector, written below */
+    }
     for (int i = 0; i < n; i++) {
       out[i] = st->y[i] + (st->tan_ok ? h * st->tan[i] : 0);
     }
@@ -216,10 +224,7 @@ static int solve_at(whirl_steady *st, double sp, int pred)
     }
     memcpy(st->y, st->trial, (size_t)st->n * sizeof *st->y);
     st->sp = sp;
-    st->tan_ok = 0;
-    if (pred && st->npast == 0) {
-      tangent(st, sp);
-    }
+    st->tan_ok = 0; /* made on demand, by predict() */
   }
   return rc;
 }
@@ -304,7 +309,7 @@ static int from_linear(whirl_steady *st, double sp)
   memcpy(st->y, st->trial, (size_t)st->n * sizeof *st->y);
   st->sp = sp;
   st->npast = 0;
-  tangent(st, sp);
+  st->tan_ok = 0; /* made on demand, by predict() */
   return 0;
 }
 
