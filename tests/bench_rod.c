@@ -40,7 +40,7 @@ static whirl_rod_params params(int n)
  * rod (from_scratch) or from the state at Sp = 100/1.25; its Newton
  * statistics (deterministic: iterations, chord steps, Jacobians = LU
  * factorisations, residuals) into *ns. */
-static double steady_once(int from_scratch, int reps, whirl_newton_stats *ns)
+static double steady_once(int from_scratch, int reps, whirl_newton_stats *ns, long *chord)
 {
   double best = HUGE_VAL;
   for (int r = 0; r < reps; r++) {
@@ -50,6 +50,7 @@ static double steady_once(int from_scratch, int reps, whirl_newton_stats *ns)
       whirl_steady_goto(st, 80);
     }
     const whirl_newton_stats a = whirl_steady_stats(st);
+    const long ca = whirl_steady_chord_steps(st);
     const double t0 = now();
     whirl_steady_goto(st, 100);
     best = fmin(best, now() - t0);
@@ -57,15 +58,14 @@ static double steady_once(int from_scratch, int reps, whirl_newton_stats *ns)
     *ns = (whirl_newton_stats){.iterations = b.iterations - a.iterations,
                                .residual_evals = b.residual_evals - a.residual_evals,
                                .jacobian_evals = b.jacobian_evals - a.jacobian_evals,
-                               .factorizations = b.factorizations - a.factorizations,
-                               .chord_steps = b.chord_steps - a.chord_steps,
                                .residual = b.residual, .omega = b.omega};
+    *chord = whirl_steady_chord_steps(st) - ca;
     whirl_steady_free(st);
   }
   return best;
 }
 
-static double sweep(int reps, whirl_newton_stats *ns)
+static double sweep(int reps, whirl_newton_stats *ns, long *chord)
 {
   double best = HUGE_VAL;
   for (int r = 0; r < reps; r++) {
@@ -77,16 +77,17 @@ static double sweep(int reps, whirl_newton_stats *ns)
     }
     best = fmin(best, now() - t0);
     *ns = whirl_steady_stats(st);
+    *chord = whirl_steady_chord_steps(st);
     whirl_steady_free(st);
   }
   return best;
 }
 
 /* The counts of a steady row: "bench_counts", case "iterations/chord/jacobians/residuals". */
-static void count_row(const char *bench, const whirl_newton_stats *s)
+static void count_row(const char *bench, const whirl_newton_stats *s, long chord)
 {
-  printf("%s_counts\tit=%d,chord=%d,jac=lu=%d,res=%d\t-\t-\t-\t-\n", bench, s->iterations,
-         s->chord_steps, s->jacobian_evals, s->residual_evals);
+  printf("%s_counts\tit=%d,chord=%ld,jac=lu=%d,res=%d\t-\t-\t-\t-\n", bench, s->iterations,
+         chord, s->jacobian_evals, s->residual_evals);
   fflush(stdout);
 }
 
@@ -299,13 +300,15 @@ int main(void)
   printf("bench\tcase\tvalue\tunit\ttarget\tx_LU\n");
   row("lu_yardstick", "n=400,kl=ku=10", 1e6 * lu_s, "us", NAN);
   whirl_newton_stats nws;
-  row("rod_steady_from_neighbour", "Sp=80->100,psi=15,N=100", 1e3 * steady_once(0, 5, &nws), "ms",
-      0.2);
-  count_row("rod_steady_from_neighbour", &nws);
-  row("rod_steady_from_straight", "Sp=100,psi=15,N=100", 1e3 * steady_once(1, 5, &nws), "ms", 0.6);
-  count_row("rod_steady_from_straight", &nws);
-  row("rod_sweep_100", "Sp=0.1..1e4,N=100", 1e3 * sweep(3, &nws), "ms", 30);
-  count_row("rod_sweep_100", &nws);
+  long nch;
+  row("rod_steady_from_neighbour", "Sp=80->100,psi=15,N=100",
+      1e3 * steady_once(0, 5, &nws, &nch), "ms", 0.2);
+  count_row("rod_steady_from_neighbour", &nws, nch);
+  row("rod_steady_from_straight", "Sp=100,psi=15,N=100", 1e3 * steady_once(1, 5, &nws, &nch),
+      "ms", 0.6);
+  count_row("rod_steady_from_straight", &nws, nch);
+  row("rod_sweep_100", "Sp=0.1..1e4,N=100", 1e3 * sweep(3, &nws, &nch), "ms", 30);
+  count_row("rod_sweep_100", &nws, nch);
   whirl_continuation_stats cst;
   row("rod_continuation", "Sp=0.1..1e4,N=100", 1e3 * continuation(&cst), "ms", 50);
   cont_row("rod_continuation", &cst);
@@ -366,11 +369,11 @@ int main(void)
   row("rod_ida_step_torque", cas, 1e6 * ct, "us", NAN);
   row("rod_ida_torque_over_speed_step", "Sp=90->100,N=100", ct / cs, "-", 1.5);
   twist = 1;
-  row("rod_twist_steady_from_neighbour", "Sp=80->100,psi=15,N=100", 1e3 * steady_once(0, 5, &nws),
-      "ms", 0.4);
-  count_row("rod_twist_steady_from_neighbour", &nws);
-  row("rod_twist_sweep_100", "Sp=0.1..1e4,N=100", 1e3 * sweep(1, &nws), "ms", 60);
-  count_row("rod_twist_sweep_100", &nws);
+  row("rod_twist_steady_from_neighbour", "Sp=80->100,psi=15,N=100",
+      1e3 * steady_once(0, 5, &nws, &nch), "ms", 0.4);
+  count_row("rod_twist_steady_from_neighbour", &nws, nch);
+  row("rod_twist_sweep_100", "Sp=0.1..1e4,N=100", 1e3 * sweep(1, &nws, &nch), "ms", 60);
+  count_row("rod_twist_sweep_100", &nws, nch);
   row("rod_twist_continuation", "Sp=0.1..1e4,N=100", 1e3 * continuation(&cst), "ms", 100);
   cont_row("rod_twist_continuation", &cst);
   t = run_from_rest(100, 1000, 10, 1e-6, &s);

@@ -61,6 +61,7 @@ static int steady(int segments, double psi_deg, double sp, whirl_observables *o,
       whirl_rod *rod = whirl_steady_rod(st);
       const double *y = whirl_steady_state(st);
       /* a neighbouring state: Sp up by 25 % from this one */
+      const long chord0 = whirl_steady_chord_steps(st);
       const int nb_rc = whirl_steady_goto(st, 1.25 * sp);
       const whirl_newton_stats nb = whirl_steady_last(st);
       CHECK(nb_rc == WHIRL_OK, "neighbour of N = %d psi %g Sp %g", segments, psi_deg, sp);
@@ -69,10 +70,10 @@ static int steady(int segments, double psi_deg, double sp, whirl_observables *o,
       CHECK(nb.iterations <= 8, "neighbour of N = %d psi %g Sp %g in %d <= 8 iterations", segments,
             psi_deg, sp, nb.iterations);
       printf("measured: N %d psi %g Sp %g: %d Newton iterations (%d Jacobians) from scratch "
-             "(last solve %d), %d (%d chord, %d Jacobians) from Sp x 1.25; cond_1 unscaled %.3g, "
+             "(last solve %d), %d (%ld chord, %d Jacobians) from Sp x 1.25; cond_1 unscaled %.3g, "
              "equilibrated %.3g; omega %.3g\n",
              segments, psi_deg, sp, t.iterations, t.jacobian_evals, l.iterations, nb.iterations,
-             nb.chord_steps, nb.jacobian_evals,
+             whirl_steady_chord_steps(st) - chord0, nb.jacobian_evals,
              1 / jac_rcond(rod, 1.25 * sp, y, 0), 1 / jac_rcond(rod, 1.25 * sp, y, 1), nb.omega);
     }
   }

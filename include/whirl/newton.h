@@ -10,8 +10,6 @@ typedef struct {
   int iterations;      /* Newton steps taken */
   int residual_evals;  /* including those of the Jacobians */
   int jacobian_evals;
-  int factorizations;  /* banded LU factorisations (= jacobian_evals) */
-  int chord_steps;     /* of the iterations, those with earlier factors (modified Newton) */
   double residual;     /* final max-norm of F */
   double omega;        /* max_i |F_i| / (eps sum_j |J_ij| |y_j|) at the last Jacobian:
                           F in units of its rounding floor (0: no Jacobian taken) */
@@ -47,5 +45,12 @@ whirl_band *whirl_newton_jacobian(whirl_newton *nw);
 
 /* Drop the kept factors: the next solve starts with a Jacobian. */
 void whirl_newton_forget(whirl_newton *nw);
+
+/* Chord steps (iterations with the factors of an earlier iterate or solve)
+ * taken by all the solves of nw: of the iterations, those that evaluated
+ * no Jacobian.  (A function, not a field of whirl_newton_stats: its layout
+ * is public, docs/design.md "Library and ABI".)  Every Jacobian
+ * evaluation is one LU factorisation. */
+long whirl_newton_chord_steps(const whirl_newton *nw);
 
 #endif

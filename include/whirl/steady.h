@@ -51,4 +51,7 @@ whirl_newton_stats whirl_steady_stats(const whirl_steady *st);
 /* The statistics of the last Newton solve alone. */
 whirl_newton_stats whirl_steady_last(const whirl_steady *st);
 
+/* Of the accumulated iterations, the chord steps (whirl_newton_chord_steps). */
+long whirl_steady_chord_steps(const whirl_steady *st);
+
 #endif

@@ -112,6 +112,7 @@ whirl_rod *whirl_steady_rod(whirl_steady *st) { return st->rod; }
 double *whirl_steady_state(whirl_steady *st) { return st->y; }
 whirl_newton_stats whirl_steady_stats(const whirl_steady *st) { return st->total; }
 whirl_newton_stats whirl_steady_last(const whirl_steady *st) { return st->last; }
+long whirl_steady_chord_steps(const whirl_steady *st) { return whirl_newton_chord_steps(st->nw); }
 
 /* The tangent dy/d ln Omega = -J^{-1} Omega dF/dOmega at the state just
  * solved at omega, with the Newton Jacobian's factors (of the last iterate:
@@ -132,8 +133,6 @@ static void add_stats(whirl_steady *st, const whirl_newton_stats *s)
   st->total.iterations += s->iterations;
   st->total.residual_evals += s->residual_evals;
   st->total.jacobian_evals += s->jacobian_evals;
-  st->total.factorizations += s->factorizations;
-  st->total.chord_steps += s->chord_steps;
   st->total.residual = s->residual;
   st->total.omega = s->omega;
   st->last = *s;
@@ -359,7 +358,8 @@ static int probe_tangent(probe *pr, const double *y, double mu, int first)
   }
   pr->bd->e = first ? 1 : pr->t[n];
   pr->z[n] = 1;
-  if (whirl_bordered_factor(pr->bd) != WHIRL_OK || whirl_bordered_solve(pr->bd, pr->z) != WHIRL_OK) {
+  if (whirl_bordered_factor(pr->bd) != WHIRL_OK ||
+      whirl_bordered_solve(pr->bd, pr->z) != WHIRL_OK) {
     return -1;
   }
   double nrm = pr->z[n] * pr->z[n];
@@ -393,7 +393,8 @@ static int probe_correct(probe *pr, double mu0, double ds, double *mu)
     }
     pr->bd->e = pr->t[n];
     pr->z[n] = -arc;
-    if (whirl_bordered_factor(pr->bd) != WHIRL_OK || whirl_bordered_solve(pr->bd, pr->z) != WHIRL_OK) {
+    if (whirl_bordered_factor(pr->bd) != WHIRL_OK ||
+      whirl_bordered_solve(pr->bd, pr->z) != WHIRL_OK) {
       return -1;
     }
     for (int i = 0; i < n; i++) {
@@ -444,7 +445,8 @@ static int fold_ahead(whirl_steady *st, double target, double *sp_fold)
       if (pr.t[n] < 0 && mu < top) { /* ln Sp turned back: the fold is near the middle point */
         fold = 1;
         if (np >= 3) { /* the vertex of the parabola through the three */
-          const double d1 = (ma[1] - ma[0]) / (sa[1] - sa[0]), d2 = (ma[2] - ma[1]) / (sa[2] - sa[1]);
+          const double d1 = (ma[1] - ma[0]) / (sa[1] - sa[0]);
+          const double d2 = (ma[2] - ma[1]) / (sa[2] - sa[1]);
           const double c2 = (d2 - d1) / (sa[2] - sa[0]);
           if (c2 < 0) {
             const double sv = 0.5 * (sa[0] + sa[1]) - d1 / (2 * c2);

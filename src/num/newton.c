@@ -30,6 +30,7 @@ struct whirl_newton {
   double *r, *rt, *yt, *dy, *work;
   double *w; /* 1 / floor_i of the factored Jacobian: the line search's weights */
   int have;  /* jac holds factors (of an earlier iterate or solve) */
+  long chord; /* chord steps of all solves */
 };
 
 whirl_newton *whirl_newton_alloc(int n, int kl, int ku)
@@ -142,6 +143,8 @@ static double wnorm_inf(const double *v, const double *w, int n)
 
 void whirl_newton_forget(whirl_newton *nw) { nw->have = 0; }
 
+long whirl_newton_chord_steps(const whirl_newton *nw) { return nw->chord; }
+
 /* One loop on purpose: the line search, the two stopping tests, the chord
  * steps and the statistics share the iterate, the residual and the factors
  * of one step. */
@@ -187,7 +190,6 @@ int whirl_newton_solve(whirl_newton *nw, whirl_resfn f, whirl_jacfn jacobian, vo
       if ((st = whirl_band_factor(nw->jac)) != WHIRL_OK) { /* factored either way: */
         return st;                                         /* whirl_newton_jacobian */
       }
-      s.factorizations++;
       nw->have = 1;
       fresh = 1;
       prev = -1;
@@ -231,7 +233,7 @@ int whirl_newton_solve(whirl_newton *nw, whirl_resfn f, whirl_jacfn jacobian, vo
                        whirl_vec_norm_inf(nw->rt, n) <= 2 * fn) ||
                       wnorm_inf(nw->rt, nw->w, n) <= CONVERGED_OMEGA)) {
         s.iterations++;
-        s.chord_steps++;
+        nw->chord++;
         memcpy(y, nw->yt, (size_t)n * sizeof *y);
         memcpy(nw->r, nw->rt, (size_t)n * sizeof *nw->r);
         fn = whirl_vec_norm_inf(nw->r, n);
