@@ -290,6 +290,31 @@ TEST(fold_of_the_steady_branch_is_reported)
         "the continuation names the singular frames: '%s'", cmsg);
 }
 
+/* A sweep's step is one Newton solve.  The walk to the next Sp split its
+ * way when log(sp / Sp_now) rounded below log(sp) - log(Sp_now): a solve at
+ * Sp_now exp(step) (not sp by an ulp) and a second one at sp (before: 8
+ * of the 99 steps of this sweep; each a Jacobian then).  Checked exactly:
+ * the goto's statistics are those of its last solve. */
+TEST(sweep_step_is_one_solve)
+{
+  whirl_rod_params p = {100, 0, RATIO, 15 * M_PI / 180, 0, 0, 0};
+  whirl_steady *st = whirl_steady_alloc(&p);
+  int split = 0;
+  for (int i = 0; i < 100; i++) {
+    const whirl_newton_stats a = whirl_steady_stats(st);
+    CHECK(whirl_steady_goto(st, 0.1 * pow(1e5, i / 99.0)) == WHIRL_OK, "Sp %g",
+          0.1 * pow(1e5, i / 99.0));
+    const whirl_newton_stats b = whirl_steady_stats(st), l = whirl_steady_last(st);
+    if (i > 0 && (b.iterations - a.iterations != l.iterations ||
+                  b.residual_evals - a.residual_evals != l.residual_evals)) {
+      split++;
+    }
+  }
+  printf("measured: %d of 99 sweep steps took more than one solve\n", split);
+  CHECK(split == 0, "every step of the sweep one Newton solve (%d split)", split);
+  whirl_steady_free(st);
+}
+
 /* An equilibrated solve of a badly scaled system: rows 1e12 and 1 apart,
  * the kind of the rod's force and constraint rows. */
 TEST(equilibrated_band_solve_is_accurate_in_small_rows)
@@ -332,5 +357,6 @@ int main(void)
   RUN(consistent_rates_of_a_bent_rod_satisfy_the_dae);
   RUN(iterations_and_condition_numbers);
   RUN(fold_of_the_steady_branch_is_reported);
+  RUN(sweep_step_is_one_solve);
   return CHECK_DONE();
 }
