@@ -559,6 +559,7 @@ int whirl_steady_pinned(whirl_steady *st, double sp, const double m[3])
   st->sp = sp;
   st->tan_ok = 0;
   st->npast = 0;
+  whirl_newton_forget(st->nw); /* the factors kept are of another problem (the clamp, another Sp) */
   /* the couple from 0 to m in fractions a: Newton from the last state,
    * the step quartered when a solve fails and grown by 1.5 after success */
   double a = 0, h = 1;
