@@ -17,7 +17,9 @@
 #include "check.h"
 #include "whirl/band.h"
 #include "whirl/dynamics.h"
+#include "whirl/continuation.h"
 #include "whirl/error.h"
+#include "whirl/params.h"
 #include "whirl/rod.h"
 #include "whirl/steady.h"
 
@@ -59,13 +61,19 @@ static int steady(int segments, double psi_deg, double sp, whirl_observables *o,
       whirl_rod *rod = whirl_steady_rod(st);
       const double *y = whirl_steady_state(st);
       /* a neighbouring state: Sp up by 25 % from this one */
+      const long chord0 = whirl_steady_chord_steps(st);
       const int nb_rc = whirl_steady_goto(st, 1.25 * sp);
       const whirl_newton_stats nb = whirl_steady_last(st);
       CHECK(nb_rc == WHIRL_OK, "neighbour of N = %d psi %g Sp %g", segments, psi_deg, sp);
-      printf("measured: N %d psi %g Sp %g: %d Newton iterations from the straight rod "
-             "(last solve %d), %d from Sp x 1.25; cond_1 unscaled %.3g, equilibrated %.3g; "
-             "omega %.3g\n",
-             segments, psi_deg, sp, t.iterations, l.iterations, nb.iterations,
+      /* the issue's bound on Newton at fine N (chord steps counted): a
+       * neighbouring state in <= 8 iterations (measured 4 .. 7) */
+      CHECK(nb.iterations <= 8, "neighbour of N = %d psi %g Sp %g in %d <= 8 iterations", segments,
+            psi_deg, sp, nb.iterations);
+      printf("measured: N %d psi %g Sp %g: %d Newton iterations (%d Jacobians) from scratch "
+             "(last solve %d), %d (%ld chord, %d Jacobians) from Sp x 1.25; cond_1 unscaled %.3g, "
+             "equilibrated %.3g; omega %.3g\n",
+             segments, psi_deg, sp, t.iterations, t.jacobian_evals, l.iterations, nb.iterations,
+             whirl_steady_chord_steps(st) - chord0, nb.jacobian_evals,
              1 / jac_rcond(rod, 1.25 * sp, y, 0), 1 / jac_rcond(rod, 1.25 * sp, y, 1), nb.omega);
     }
   }
@@ -207,6 +215,106 @@ TEST(iterations_and_condition_numbers)
   }
 }
 
+/* A fold of the steady branch (psi 80, E 0.04, L/a = 114.9425, twist): the
+ * branch of states walked up from small Sp reaches a largest Sp and turns
+ * back.  The walk must say so, at that Sp, instead of "smaller Sp steps
+ * may help" (before: "Newton failed at Sp = 10409.2 coming from Sp =
+ * 10408.7").  The independent reference is the turning point of the
+ * pseudo-arclength continuation (whirl_continue: another formulation, the
+ * bordered system in (y, ln Sp), no natural-parameter Newton): the vertex
+ * of the parabola through its three points around the largest Sp. */
+typedef struct {
+  double s[3], mu[3]; /* the last three points: index, ln Sp */
+  int k, done;
+  double top; /* ln Sp at the turning point */
+} fold_track;
+
+static int track_fold(void *ctx, const whirl_branch_point *pt)
+{
+  fold_track *f = ctx;
+  if (pt->fold) {
+    return 0; /* folds of Tz(Sp) are not turning points of Sp */
+  }
+  for (int i = 0; i < 2; i++) {
+    f->s[i] = f->s[i + 1];
+    f->mu[i] = f->mu[i + 1];
+  }
+  f->s[2] = f->k++;
+  f->mu[2] = log(pt->obs.sp);
+  if (f->k >= 3 && f->mu[2] < f->mu[1] && f->mu[1] >= f->mu[0]) {
+    /* mu against the point index: the points are about equally spaced in
+     * arclength near the turn (the step control's ds varies slowly) */
+    const double d1 = f->mu[1] - f->mu[0], d2 = f->mu[2] - f->mu[1], c2 = (d2 - d1) / 2;
+    const double sv = 0.5 - d1 / (2 * c2); /* from s[0] */
+    f->top = f->mu[0] + d1 * sv + c2 * sv * (sv - 1);
+    f->done = 1;
+    return 1;
+  }
+  return 0;
+}
+
+TEST(fold_of_the_steady_branch_is_reported)
+{
+  const double sl = 114.9425;
+  whirl_rod_params p = {100, 1, whirl_drag_ratio_slender(sl), 80 * M_PI / 180, 0.04, 0, 0};
+  whirl_params_rod_twist(sl, WHIRL_POISSON_DEFAULT, &p.twist_stiffness, &p.zeta);
+  fold_track f = {{0}, {0}, 0, 0, 0};
+  whirl_continue(&p, 5e3, 2e4, track_fold, &f, NULL);
+  CHECK(f.done, "the continuation turns back in Sp between 5e3 and 2e4");
+  const double sp_fold = exp(f.top);
+  whirl_steady *st = whirl_steady_alloc(&p);
+  CHECK(whirl_steady_goto(st, 1e4) == WHIRL_OK, "steady at Sp = 1e4, below the fold: %s",
+        whirl_error_message());
+  const int rc = whirl_steady_goto(st, 1.1e4);
+  const char *msg = rc != WHIRL_OK ? whirl_error_message() : "";
+  const char *at = strstr(msg, "folds back at Sp = ");
+  CHECK(rc != WHIRL_OK && at != NULL, "the walk to 1.1e4 reports the fold: '%s'", msg);
+  if (at != NULL) {
+    const double sp = strtod(at + strlen("folds back at Sp = "), NULL);
+    printf("measured: fold of the branch at Sp %.8g (continuation %.8g)\n", sp, sp_fold);
+    /* both turning points are parabolas through discrete points 0.01 ..
+     * 0.1 apart in arclength: their cubic error is ~1e-5 in ln Sp; 1e-4
+     * relative also absorbs the message's 6 digits */
+    CHECK(fabs(sp - sp_fold) <= 1e-4 * sp_fold, "the fold's Sp %.8g against %.8g", sp, sp_fold);
+  }
+  whirl_steady_free(st);
+  /* the continuation goes around the fold (and a second one, near Sp =
+   * 812) and stops near Sp = 830, where an edge points against the clamp's
+   * direction (the twist's reference frames are singular there, a limit of
+   * the model's frames): its message must say so, not only "no
+   * convergence" (before: "no convergence near Sp = 830.142 (arclength
+   * step 7.81e-08)") */
+  const int crc = whirl_continue(&p, 5e3, 2e4, NULL, NULL, NULL);
+  const char *cmsg = crc != WHIRL_OK ? whirl_error_message() : "";
+  CHECK(crc != WHIRL_OK && strstr(cmsg, "against the clamp's direction") != NULL,
+        "the continuation names the singular frames: '%s'", cmsg);
+}
+
+/* A sweep's step is one Newton solve.  The walk to the next Sp split its
+ * way when log(sp / Sp_now) rounded below log(sp) - log(Sp_now): a solve at
+ * Sp_now exp(step) (not sp by an ulp) and a second one at sp (before: 8
+ * of the 99 steps of this sweep; each a Jacobian then).  Checked exactly:
+ * the goto's statistics are those of its last solve. */
+TEST(sweep_step_is_one_solve)
+{
+  whirl_rod_params p = {100, 0, RATIO, 15 * M_PI / 180, 0, 0, 0};
+  whirl_steady *st = whirl_steady_alloc(&p);
+  int split = 0;
+  for (int i = 0; i < 100; i++) {
+    const whirl_newton_stats a = whirl_steady_stats(st);
+    CHECK(whirl_steady_goto(st, 0.1 * pow(1e5, i / 99.0)) == WHIRL_OK, "Sp %g",
+          0.1 * pow(1e5, i / 99.0));
+    const whirl_newton_stats b = whirl_steady_stats(st), l = whirl_steady_last(st);
+    if (i > 0 && (b.iterations - a.iterations != l.iterations ||
+                  b.residual_evals - a.residual_evals != l.residual_evals)) {
+      split++;
+    }
+  }
+  printf("measured: %d of 99 sweep steps took more than one solve\n", split);
+  CHECK(split == 0, "every step of the sweep one Newton solve (%d split)", split);
+  whirl_steady_free(st);
+}
+
 /* An equilibrated solve of a badly scaled system: rows 1e12 and 1 apart,
  * the kind of the rod's force and constraint rows. */
 TEST(equilibrated_band_solve_is_accurate_in_small_rows)
@@ -248,5 +356,7 @@ int main(void)
   RUN(consistent_rates_at_2000_segments);
   RUN(consistent_rates_of_a_bent_rod_satisfy_the_dae);
   RUN(iterations_and_condition_numbers);
+  RUN(fold_of_the_steady_branch_is_reported);
+  RUN(sweep_step_is_one_solve);
   return CHECK_DONE();
 }

@@ -38,7 +38,19 @@ int whirl_newton_solve(whirl_newton *nw, whirl_resfn f, whirl_jacfn jacobian, vo
                        double *y, double ftol, double ytol, int maxit,
                        whirl_newton_stats *stats);
 
-/* The factored Jacobian of the last solve (for stability, bordering). */
+/* The factored Jacobian of the last solve (for stability, bordering): of
+ * its last Jacobian evaluation, which may be of an earlier iterate or an
+ * earlier solve (chord steps, below). */
 whirl_band *whirl_newton_jacobian(whirl_newton *nw);
+
+/* Drop the kept factors: the next solve starts with a Jacobian. */
+void whirl_newton_forget(whirl_newton *nw);
+
+/* Chord steps (iterations with the factors of an earlier iterate or solve)
+ * taken by all the solves of nw: of the iterations, those that evaluated
+ * no Jacobian.  (A function, not a field of whirl_newton_stats: its layout
+ * is public, docs/design.md "Library and ABI".)  Every Jacobian
+ * evaluation is one LU factorisation. */
+long whirl_newton_chord_steps(const whirl_newton *nw);
 
 #endif
