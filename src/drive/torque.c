@@ -290,10 +290,11 @@ static double prestep(const whirl_dyn_config *c)
   return fmin(PRESTEP, fmin(c->interval, c->t_end - c->t_start) / 100);
 }
 
-static int presteps(whirl_rod *rod, const whirl_dyn_config *c, double *yy, double *yp,
+/* Two backward-Euler steps of h from (yy, *omega, *phi) at *t: a balanced
+ * state and its rates in yy, yp (the layout of tdae). */
+static int presteps(whirl_rod *rod, const whirl_dyn_config *c, double h, double *yy, double *yp,
                     double *omega, double *phi, double *t)
 {
-  const double h = prestep(c);
   const int n = whirl_rod_size(rod);
   torq w;
   int st = torq_alloc(&w, rod);
@@ -302,9 +303,12 @@ static int presteps(whirl_rod *rod, const whirl_dyn_config *c, double *yy, doubl
   for (int k = 0; k < 2 && st == WHIRL_OK; k++) {
     if (adaptive_step(&w, &law, *t, h, yy, &om, &ph, 0) != 0) {
       st = whirl_error_set(WHIRL_ENUMERIC,
-                           "torque run: no balanced start at t = %.6g tau (backward Euler failed "
-                           "even with steps of %.3g tau)",
-                           *t, h / 4096);
+                           "torque run: at t = %.6g tau no crank rate balances the torque %.6g "
+                           "kappa/L (backward Euler found none even with steps of %.3g tau): the "
+                           "filament cannot carry it, and a massless crank under it would spin up "
+                           "without bound (the torques the steady states carry: Tz of whirl "
+                           "steady)",
+                           *t, applied(c, *t + h), h / 4096);
     }
     *t += h;
   }
@@ -332,20 +336,36 @@ typedef struct {
   whirl_dae *dae;
   double *yy, *yp, *id;
   double t;
-  int started; /* presteps done, IDA set up */
+  int started;    /* 1: yy, yp hold a balanced state and its rates */
+  int consistent; /* 1: and IDA may start from them (no presteps) */
+  double bridge;  /* > 0: the presteps' length after a failure of IDA */
+  long restarts;  /* IDA restarted after a failure */
+  whirl_dae_stats sum; /* of the closed IDA runs, presteps included */
 } torque_ida;
 
-static int tida_start(torque_ida *w)
+/* IDA restarts after failures before the run gives up: each costs two
+ * Euler steps and an IDA start, so many are cheap; a run that needs more
+ * is better run with numerics.step. */
+#define MAX_RESTARTS 1000
+
+/* Set up IDA at w->t, after two presteps (no longer than a quarter of the
+ * time to `stop`) unless the state is consistent. */
+static int tida_start(torque_ida *w, double stop)
 {
   const whirl_dyn_config *c = w->d.c;
   whirl_rod *rod = w->d.rod;
   const int n = w->d.n, bw = whirl_rod_bandwidth(rod);
   int st;
-  if (!w->started) {
+  double h0 = prestep(c);
+  if (!w->consistent) {
     double om = w->yy[n + 1], ph = w->yy[n];
-    if ((st = presteps(rod, c, w->yy, w->yp, &om, &ph, &w->t)) != WHIRL_OK) {
+    const double h = fmin(w->bridge > 0 ? w->bridge : h0, (stop - w->t) / 4);
+    if ((st = presteps(rod, c, h, w->yy, w->yp, &om, &ph, &w->t)) != WHIRL_OK) {
       return st;
     }
+    w->sum.steps += 2;
+    h0 = h;
+    w->consistent = 1;
   }
   whirl_rod_ids(rod, w->id);
   w->id[n] = 1;     /* phi */
@@ -353,19 +373,90 @@ static int tida_start(torque_ida *w)
   whirl_dae_problem p = {n + 2,  bw,      bw,      tdae_res, NULL,   &w->d,        w->id,
                          c->rtol, c->atol, 1e3, 500000, tdae_describe, tdae_jac};
   if ((w->dae = whirl_dae_alloc(&p, w->t, w->yy, w->yp)) == NULL ||
-      whirl_dae_set_init_step(w->dae, prestep(c)) != WHIRL_OK) {
+      whirl_dae_set_init_step(w->dae, h0) != WHIRL_OK) {
     return whirl_error_cause(WHIRL_ENUMERIC, "torque run: cannot set up IDA");
   }
   w->started = 1;
   return WHIRL_OK;
 }
 
+/* Close IDA, its counts into w->sum. */
+static void tida_close(torque_ida *w)
+{
+  if (w->dae != NULL) {
+    whirl_dae_stats s;
+    whirl_dae_get_stats(w->dae, &s);
+    w->sum.steps += s.steps;
+    w->sum.res_evals += s.res_evals;
+    w->sum.jac_evals += s.jac_evals;
+    w->sum.nonlin_iters += s.nonlin_iters;
+    w->sum.nonlin_fails += s.nonlin_fails;
+    w->sum.err_test_fails += s.err_test_fails;
+    w->sum.last_step = s.last_step;
+    w->sum.current_time = s.current_time;
+    whirl_dae_free(w->dae);
+    w->dae = NULL;
+  }
+}
+
+/* The next point of the schedule after t (t_end if none): the torque has a
+ * kink there, or a step (two points close together). */
+static double next_kink(const whirl_dyn_config *c, double t)
+{
+  for (int k = 0; k < c->nsched; k++) {
+    if (c->sched_t[k] > t * (1 + 1e-14) && c->sched_t[k] < c->t_end) {
+      return c->sched_t[k];
+    }
+  }
+  return c->t_end;
+}
+
+/* IDA to tout, restarted (presteps, a new IDA) at each point of the
+ * schedule and after each failure.  A change of the torque's slope changes
+ * the balanced rates at once (the torque balance is of index 2: a kink of
+ * the torque is a jump of Omega), and a step of the torque (two close
+ * points) bends the clamp's segment at once: either is a fast layer that
+ * IDA, continuing its history across it, cannot take (measured: scenes/
+ * rampB-0mm.ini with drive.tz = 0.5, drive.schedule = 0:0.3, 100:0.3,
+ * 100.01:1 failed at t = 0.1336 tau, Newton not converging down to steps of
+ * 1e-13 tau).  IDA also fails where the rate runs away, the crank spinning
+ * up from the slow branch to the fast one (drive.tz = 0.5 from rest: at
+ * t = 0.0019 tau, with Omega going from ~1e3 to ~4e4 within 5e-4 tau): there
+ * the run goes on from IDA's last step by two backward-Euler steps (ten of
+ * its last steps long, L-stable) and a new IDA. */
 static int tida_advance(void *self, double tout, double *t)
 {
   torque_ida *w = self;
-  int st = w->dae == NULL ? tida_start(w) : WHIRL_OK;
-  if (st == WHIRL_OK) {
-    st = whirl_dyn_advance(w->dae, w->d.c, tout, &w->t, w->yy, w->yp);
+  const whirl_dyn_config *c = w->d.c;
+  int st = WHIRL_OK;
+  while (st == WHIRL_OK && w->t < tout * (1 - 1e-14)) {
+    const double stop = fmin(tout, next_kink(c, w->t));
+    if (w->dae == NULL && (st = tida_start(w, stop)) != WHIRL_OK) {
+      break;
+    }
+    const double t0 = w->t;
+    st = whirl_dae_advance(w->dae, stop, stop, &w->t, w->yy, w->yp);
+    if (st != WHIRL_OK) {
+      whirl_dae_stats s;
+      whirl_dae_get_stats(w->dae, &s);
+      if (w->restarts >= MAX_RESTARTS || !(s.last_step > 0)) {
+        st = whirl_error_cause(st, "torque run: IDA failed %ld times since t = %.6g tau",
+                               w->restarts + 1, t0);
+        break;
+      }
+      /* go on from IDA's last successful step (IDASolve returns it) */
+      w->t = s.current_time;
+      w->bridge = fmin(prestep(c), 10 * s.last_step);
+      w->restarts++;
+      tida_close(w);
+      w->consistent = 0;
+      whirl_error_clear(); /* recovered on purpose */
+      st = WHIRL_OK;
+    } else if (stop < tout * (1 - 1e-14)) {
+      tida_close(w); /* a point of the schedule: restart */
+      w->bridge = 0;
+      w->consistent = 0;
+    }
   }
   *t = w->t;
   return st;
@@ -447,7 +538,7 @@ int whirl_torque_integrate(whirl_rod *rod, const whirl_dyn_config *c0, whirl_dyn
   }
   torque_ida w = {{rod, c, n, malloc((size_t)n * sizeof(double)), malloc((size_t)n * sizeof(double))},
                   NULL, s->y, s->yp, malloc(((size_t)n + 2) * sizeof(double)), c->t_start,
-                  s->have_yp};
+                  s->have_yp, s->have_yp, 0, 0, {0}};
   *integrator = tida_integrator.name;
   if (!w.d.r1 || !w.d.gyp || !w.id) {
     st = whirl_error_set(WHIRL_ENOMEM, "torque run: no memory for %d unknowns", n + 2);
@@ -459,15 +550,10 @@ int whirl_torque_integrate(whirl_rod *rod, const whirl_dyn_config *c0, whirl_dyn
     }
     st = whirl_dyn_loop(rod, c, &tida_integrator, &w, out, ctx, stats);
   }
-  if (w.dae != NULL) {
-    whirl_dae_get_stats(w.dae, &stats->dae);
-    if (!s->have_yp) {
-      stats->dae.steps += 2; /* the presteps */
-    }
-  }
+  tida_close(&w);
+  stats->dae = w.sum;
   s->phi = s->y[n];
   s->omega = s->y[n + 1];
-  whirl_dae_free(w.dae);
   free(w.d.r1);
   free(w.d.gyp);
   free(w.id);
