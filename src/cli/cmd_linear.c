@@ -44,10 +44,16 @@ static int do_sweep(const linear_args *a)
   return 0;
 }
 
-static int do_folds(const linear_args *a)
+static int do_folds(const linear_args *a, const cli_spec *spec)
 {
   whirl_observables f[16];
   int n;
+  char why[WHIRL_PARAMS_WHY];
+  if (whirl_params_check_deforms(a->pb.psi_deg, a->pb.eccentricity, 0, why)) {
+    /* Tz = 0 at every Sp: the question has no answer (with E > 0 at psi = 0
+     * it has one: Tz = E^2 b(Sp), b increasing, no fold) */
+    return cli_bad(spec, "--folds", "%s", why);
+  }
   int st = whirl_linear_folds(a->pb.psi, a->pb.eccentricity, a->pb.ratio, a->pb.sp.min,
                               a->pb.sp.max, f, 16, &n);
   if (st != WHIRL_OK) {
@@ -63,10 +69,22 @@ static int do_folds(const linear_args *a)
   return 0;
 }
 
-static int do_cusp(const linear_args *a)
+static int do_cusp(const linear_args *a, const cli_spec *spec)
 {
   double ec, spc;
-  int st = whirl_linear_cusp(a->pb.psi, a->pb.ratio, &ec, &spc);
+  int st;
+  if (a->pb.psi_deg == 0) {
+    /* E_c and Sp_c of every psi > 0 follow from psi = 1 rad: psi and E force
+     * the linear equation linearly, Tz is quadratic in them, so the folds
+     * depend on E/psi alone: E_c = (E_c at 1 rad) psi, the same Sp_c */
+    if ((st = whirl_linear_cusp(1.0, a->pb.ratio, &ec, &spc)) != WHIRL_OK) {
+      return fail(st);
+    }
+    return cli_bad(spec, "--psi", "0: no cusp: at psi = 0 Tz(Sp) has no fold at any E (the "
+                   "folds depend on E/psi alone and merge at E_c = %.6g psi [rad], Sp_c = %.6g, "
+                   "so E_c -> 0 with psi)", ec, spc);
+  }
+  st = whirl_linear_cusp(a->pb.psi, a->pb.ratio, &ec, &spc);
   if (st != WHIRL_OK) {
     return fail(st);
   }
@@ -205,10 +223,10 @@ int whirl_cmd_linear(int argc, char **argv)
     return do_shape(&a);
   }
   if (a.folds) {
-    return do_folds(&a);
+    return do_folds(&a, &spec);
   }
   if (a.cusp) {
-    return do_cusp(&a);
+    return do_cusp(&a, &spec);
   }
   return do_sweep(&a);
 }

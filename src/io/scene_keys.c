@@ -624,19 +624,18 @@ static int check_slender(const whirl_scene *sc)
   return WHIRL_OK;
 }
 
+/* The rule of every entry point (whirl_params_check_eccentricity) on E =
+ * delta_o / L: an anchor farther from the axis than the filament is long is
+ * physical (a long crank arm), and the rod takes it. */
 static int check_eccentricity(const whirl_scene *sc)
 {
   const whirl_params *p = &sc->phys;
-  const char *k = later_of(sc, "drive.eccentricity", "rod.length");
-  if (p->eccentricity < p->length) {
+  char why[WHIRL_PARAMS_WHY];
+  if (whirl_params_check_eccentricity(p->eccentricity / p->length, why) == NULL) {
     return WHIRL_OK;
   }
-  if (strcmp(k, "rod.length") == 0) {
-    return fail_key(sc, k, "must be larger than drive.eccentricity (got %g m <= %g m)", p->length,
-                    p->eccentricity);
-  }
-  return fail_key(sc, k, "must be smaller than rod.length (got %g m >= %g m)", p->eccentricity,
-                  p->length);
+  return fail_key(sc, later_of(sc, "drive.eccentricity", "rod.length"),
+                  "delta_o / rod.length = %s (got %g m / %g m)", why, p->eccentricity, p->length);
 }
 
 static int positive(double x) { return isfinite(x) && x > 0; }

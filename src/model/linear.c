@@ -816,7 +816,14 @@ int whirl_linear_cusp(double psi, double drag_ratio, double *ecc_c, double *sp_c
   double lo = 0, hi = 0.01, x;
   int st = WHIRL_OK;
   (void)drag_ratio; /* Tz does not depend on it; kept for symmetry with folds */
-  if (!(psi > 0) || cusp_fn(0, &psi) >= 0) {
+  if (!(psi > 0 && isfinite(psi))) {
+    /* at psi = 0, Tz = E^2 b(Sp) with b monotone: no fold at any E (a bad
+     * argument, not a search that found nothing) */
+    gsl_set_error_handler(old);
+    WHIRL_FAIL(WHIRL_EINVAL, "linear cusp: psi = %g: needs psi > 0 (at psi = 0 Tz(Sp) has no "
+               "fold at any E)", psi);
+  }
+  if (cusp_fn(0, &psi) >= 0) {
     gsl_set_error_handler(old);
     WHIRL_FAIL(WHIRL_ENOTFOUND, "linear cusp: Tz(Sp) has no fold at E = 0 for psi = %g", psi);
   }

@@ -73,7 +73,7 @@ const char *whirl_params_check_deforms(double psi_deg, double ecc, int twist, ch
 {
   if (!twist && psi_deg == 0 && ecc == 0) {
     snprintf(why, WHIRL_PARAMS_WHY, "psi = 0 and E = 0 without twist: the filament does not move; "
-                                    "give one, or keep the twist (the twirling state)");
+                                    "give psi or E > 0 (rod: or the twist, twirling)");
     return why;
   }
   return NULL;
