@@ -76,6 +76,7 @@ static int one_step(torq *w, double *y, double *omega, double h, double tapp)
     double g;
     if (step_system(w, y, *omega, h, tapp, &g) != WHIRL_OK ||
         whirl_bordered_factor(w->bd) != WHIRL_OK) {
+      whirl_error_clear(); /* the caller retries with shorter steps, or says why */
       return -1;
     }
     for (int i = 0; i < n; i++) {
@@ -304,10 +305,10 @@ static int presteps(whirl_rod *rod, const whirl_dyn_config *c, double h, double 
     if (adaptive_step(&w, &law, *t, h, yy, &om, &ph, 0) != 0) {
       st = whirl_error_set(WHIRL_ENUMERIC,
                            "torque run: at t = %.6g tau no crank rate balances the torque %.6g "
-                           "kappa/L (backward Euler found none even with steps of %.3g tau): the "
-                           "filament cannot carry it, and a massless crank under it would spin up "
-                           "without bound (the torques the steady states carry: Tz of whirl "
-                           "steady)",
+                           "kappa/L (backward Euler found none even with steps of %.3g tau): either "
+                           "the filament cannot carry it (more than the largest Tz of the steady "
+                           "states, whirl steady: a massless crank under it spins up without "
+                           "bound) or it changes too abruptly (lengthen the schedule's step)",
                            *t, applied(c, *t + h), h / 4096);
     }
     *t += h;
@@ -423,7 +424,9 @@ static double next_kink(const whirl_dyn_config *c, double t)
  * up from the slow branch to the fast one (drive.tz = 0.5 from rest: at
  * t = 0.0019 tau, with Omega going from ~1e3 to ~4e4 within 5e-4 tau): there
  * the run goes on from IDA's last step by two backward-Euler steps (ten of
- * its last steps long, L-stable) and a new IDA. */
+ * its last steps long, at least 1/100 of the presteps: a shorter Euler step
+ * needs a larger rate to bend the clamp, out of Newton's reach; L-stable)
+ * and a new IDA. */
 static int tida_advance(void *self, double tout, double *t)
 {
   torque_ida *w = self;
@@ -446,7 +449,7 @@ static int tida_advance(void *self, double tout, double *t)
       }
       /* go on from IDA's last successful step (IDASolve returns it) */
       w->t = s.current_time;
-      w->bridge = fmin(prestep(c), 10 * s.last_step);
+      w->bridge = fmin(prestep(c), fmax(10 * s.last_step, prestep(c) / 100));
       w->restarts++;
       tida_close(w);
       w->consistent = 0;
