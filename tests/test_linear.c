@@ -17,6 +17,7 @@
 #include <gsl/gsl_odeiv2.h>
 
 #include "check.h"
+#include "whirl/error.h"
 #include "whirl/linear.h"
 #include "whirl/params.h"
 
@@ -458,6 +459,36 @@ TEST(cusp_eccentricity)
   CHECK_CLOSE(spc2, spc, 1e-5, 0);
 }
 
+/* psi = 0: no cusp, a bad argument (WHIRL_EINVAL: exit 2 at the CLI), not
+ * a search that found nothing (was WHIRL_ENOTFOUND, exit 1).  At psi = 0
+ * and E > 0 the answer is "no fold": Tz = E^2 b(Sp), b increasing (the
+ * folds depend on E/psi alone, which is infinite here; E_c = 0.319 psi).
+ * Tz's increase is checked point by point, apart from the fold search. */
+TEST(psi_zero_folds_and_cusp)
+{
+  double ec = -1, spc = -1;
+  whirl_observables f[4];
+  int n = -1;
+  CHECK(whirl_linear_cusp(0, ratio, &ec, &spc) == WHIRL_EINVAL, "cusp at psi 0: %s",
+        whirl_error_message());
+  whirl_error_clear();
+  CHECK(whirl_linear_folds(0, 0.2, ratio, 1e-3, 1e8, f, 4, &n) == 0 && n == 0,
+        "folds at psi 0, E 0.2: %d", n);
+  double prev = -1;
+  int up = 1;
+  for (int i = 0; i <= 110; i++) {
+    whirl_observables o;
+    whirl_linear_point(pow(10, -3 + i / 10.0), 0, 0.2, ratio, &o);
+    whirl_observables o2;
+    whirl_linear_point(pow(10, -3 + i / 10.0), 0, 0.4, ratio, &o2);
+    /* Tz quadratic in E: x4 when E doubles, to rounding (1e-12) */
+    CHECK_CLOSE(o2.tz, 4 * o.tz, 1e-12, 0);
+    up = up && o.tz > prev;
+    prev = o.tz;
+  }
+  CHECK(up, "Tz(Sp) at psi 0 is increasing (no fold)");
+}
+
 int main(void)
 {
   gsl_set_error_handler_off();
@@ -475,5 +506,6 @@ int main(void)
   RUN(dtz_derivative);
   RUN(folds_match_brute_force);
   RUN(cusp_eccentricity);
+  RUN(psi_zero_folds_and_cusp);
   return CHECK_DONE();
 }

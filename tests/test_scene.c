@@ -770,18 +770,23 @@ TEST(err_slenderness)
   CHECK_CLOSE(sc.phys.eta_par, 3.03, 0, 0);
 }
 
-TEST(err_eccentricity_not_smaller)
+/* delta_o >= L is allowed (a long crank arm; the rod runs it: tests/
+ * cli_extreme.sh checks E = 1.5 against whirl steady), as for whirl steady's
+ * --eccentricity: one rule, E = delta_o/L >= 0 and finite (it was delta_o <
+ * L here only).  An E that overflows is refused, named by the later key. */
+TEST(err_eccentricity_over_length)
 {
   whirl_scene sc;
   const char *f = path_of("ecc.ini");
-  CHECK_MSG_IS(load_min_plus(&sc, "ecc.ini", "eccentricity = 0.0437\n"),
-               "%s:8: drive.eccentricity: must be smaller than rod.length (got 0.0437 m >= 0.0437 m)",
-               f);
+  CHECK_OK(load_min_plus(&sc, "ecc.ini", "eccentricity = 0.0874\n"));
+  CHECK_CLOSE(sc.phys.eccentricity / sc.phys.length, 2, 1e-15, 0);
   CHECK_OK(load_min_plus(&sc, "ecc.ini", "eccentricity = 0.0213\n"));
   CHECK_OK(whirl_scene_set(&sc, "rod.length=0.0199", "--set", 3));
-  CHECK_MSG_IS(whirl_scene_finish(&sc),
-               "--set:3: rod.length: must be larger than drive.eccentricity "
-               "(got 0.0199 m <= 0.0213 m)");
+  CHECK_OK(whirl_scene_finish(&sc));
+  CHECK_MSG_IS(load_min_plus(&sc, "ecc.ini", "eccentricity = 1e308\n"),
+               "%s:8: drive.eccentricity: delta_o / rod.length = inf must be finite "
+               "(got 1e+308 m / 0.0437 m)",
+               f);
 }
 
 TEST(err_derive_kappa_underflow)
@@ -1084,7 +1089,7 @@ int main(void)
   RUN(err_torque_modes);
   RUN(err_radius_not_smaller);
   RUN(err_slenderness);
-  RUN(err_eccentricity_not_smaller);
+  RUN(err_eccentricity_over_length);
   RUN(err_derive_kappa_underflow);
   RUN(err_derive_tau_overflow);
   RUN(err_derive_speed_underflow);
