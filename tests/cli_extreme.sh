@@ -62,6 +62,31 @@ expect "E = delta_o/L overflowing refused" 2 $BIN run scenes/rod-sp10.ini --no-o
   --set drive.eccentricity=1e308 --set rod.length=1e-3 --set rod.radius=1e-5
 grep_err "not finite, said" 'delta_o / rod.length = inf must be finite'
 
+# the same rule at the other entry points: the Python module (whirl_api_check)
+# and a sweep (each value through whirl_scene_set, as --set)
+: "${WHIRL_LIB:=lib/libwhirl${BIN#bin/whirl}.so.0}"
+asan=$(ldd "$WHIRL_LIB" 2>/dev/null | sed -n 's/.*libasan[^ ]* => \([^ ]*\).*/\1/p')
+py=$(WHIRL_LIB=$WHIRL_LIB PYTHONPATH=src/python PYTHONDONTWRITEBYTECODE=1 \
+  LD_PRELOAD="$asan" ASAN_OPTIONS=detect_leaks=0 /usr/bin/python3 -c '
+import whirl
+t = whirl.steady(eccentricity=1.5, sp="10:10:1", segments=40, slenderness=114.9425287, no_twist=True)
+print("%.12g" % t["Fz"][0])
+try:
+    whirl.steady(eccentricity=-1)
+    print("accepted")
+except Exception as e:
+    print("refused")' 2>"$ERR" | tr '\n' ' ')
+[ "$py" = "$(printf '%.12g' "$fz_ref") refused " ] && ok "python: E = 1.5 as whirl steady, E < 0 refused" \
+  || bad "python E" "got '$py', want Fz $fz_ref; $(head -c 300 "$ERR")"
+cat >"$TMPD/ecc.ini" <<EOS
+[sweep]
+scene = $PWD/scenes/default-linear.ini
+kind = run
+[vary]
+drive.eccentricity = 0.02, 0.075, 0.25
+EOS
+expect "sweep of delta_o across L" 0 $BIN sweep "$TMPD/ecc.ini" -o "$TMPD/ecc.h5"
+
 # 6. linear --cusp at psi = 0: was exit 1 ("no fold at E = 0"); the question
 # has no answer (no fold at any E): exit 2, one line with the reason
 expect "cusp at psi 0 refused" 2 $BIN linear --cusp --psi 0
