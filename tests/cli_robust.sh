@@ -55,6 +55,9 @@ expect "stale lock taken over" 0 $BIN run scenes/rod-sp10.ini -o "$TMPD/stale.h5
 # time, the step, the failed test and the place on the rod; the file is kept
 expect "numerical failure exits 1" 1 $BIN run scenes/rod-sp1000.ini -o "$TMPD/fail.h5" --set numerics.rtol=1e-15 --set numerics.atol=1e-20
 grep_err "diagnostic" 'IDA gave up at t = .* with step .*: .*largest weighted local error .* at node [0-9]+ of 100 \(s = .*largest residual .*, in the equation of node [0-9]+'
+# IDA's own message is in whirl's one line, not printed by SUNDIALS' default handler
+grep_err "IDA's message in the diagnostic" '; IDA said: IDASolve: At t = '
+grep -q '^\[IDA' "$ERR" && bad "the library prints nothing" "$(grep '^\[IDA' "$ERR" | head -1)" || ok "the library prints nothing"
 set -- $(h5_complete "$TMPD/fail.h5" 2>/dev/null)
 [ "${1:-x}" = 0 ] && ok "failed run's file kept, complete = 0" || bad "failed run's file" "${1:-none}"
 

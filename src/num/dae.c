@@ -49,6 +49,7 @@ struct whirl_dae {
   double *work;       /* 2 n: the correction of interpolated outputs */
   double cj_jac;      /* the cj of the matrix last factored */
   long corr_res;      /* residuals the corrections evaluated */
+  char ida_msg[200];  /* IDA's last message (a library does not print it) */
 };
 
 /* ---- IDA's vector arithmetic ------------------------------------------- */
@@ -372,6 +373,16 @@ static int check(int flag, const char *what)
   return WHIRL_OK;
 }
 
+/* IDA's messages: kept for the failure's diagnostic instead of printed to
+ * stderr (IDA's default handler), since the library never prints. */
+static void ida_message(int code, const char *module, const char *function, char *msg, void *data)
+{
+  (void)code;
+  (void)module;
+  whirl_dae *d = data;
+  snprintf(d->ida_msg, sizeof d->ida_msg, "%s: %s", function, msg);
+}
+
 static int setup(whirl_dae *d, double t0)
 {
   const whirl_dae_problem *p = &d->p;
@@ -424,6 +435,11 @@ whirl_dae *whirl_dae_alloc(const whirl_dae_problem *p, double t0, const double *
       !d->work) {
     whirl_dae_free(d);
     whirl_error_set(WHIRL_ENOMEM, "IDA: no memory for %d unknowns", p->n);
+    return NULL;
+  }
+  if (IDASetErrHandlerFn(d->ida, ida_message, d) != IDA_SUCCESS) {
+    whirl_dae_free(d);
+    whirl_error_set(WHIRL_EINVAL, "IDA: cannot set its message handler");
     return NULL;
   }
   fast_ops(d->y);
@@ -534,8 +550,8 @@ static int failure(whirl_dae *d, int flag)
   N_VDestroy(rr);
   N_VDestroy(ele);
   N_VDestroy(ewt);
-  WHIRL_FAIL(WHIRL_ENUMERIC, "IDA gave up at t = %.6g tau with step %.3g: %s (%s)%s", tc, h, why,
-             fname, where);
+  WHIRL_FAIL(WHIRL_ENUMERIC, "IDA gave up at t = %.6g tau with step %.3g: %s (%s)%s%s%s", tc, h, why,
+             fname, where, d->ida_msg[0] != '\0' ? "; IDA said: " : "", d->ida_msg);
 }
 
 /* An interpolated output (y, yp at t) onto the DAE: Newton on F(t, y + d,
