@@ -80,7 +80,7 @@ test: all $(TEST_BIN)
 	@BUILD=$(BUILD) BIN=$(BIN) sh tests/run.sh
 
 # the MPI overhead row needs bin/whirl-mpi: built for the benchmark when mpicc is there
-bench: all $(BENCH_BIN) $(if $(shell command -v mpicc 2>/dev/null),$(MPI_BIN))
+bench: all $(BENCH_BIN) $(if $(shell command -v mpicc 2>/dev/null),bin/whirl-mpi)
 	@for b in $(BENCH_BIN); do $$b || exit 1; done; BIN=$(BIN) MPIBIN=$(MPI_BIN) sh tests/bench_sweep.sh
 
 # The main job: the default scene (the seed's experiment as the rod, from rest

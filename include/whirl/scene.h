@@ -56,6 +56,8 @@ typedef struct {
   double interval;   /* [output] interval [s] between stored frames (rod); 0 = t_end/100 */
   char schedule[256]; /* [drive] schedule: "t:f, t:f, ..." (s : fraction of the rate) */
   int nsched;         /* points of the parsed schedule (0: constant rate) */
+  int no_views;       /* not a key: a rod run writes no /xdmf views and no .xmf (a sweep's
+                       * point, whose /series alone is copied into the sweep file) */
   double sched_t[WHIRL_SCENE_MAX_SCHEDULE], sched_f[WHIRL_SCENE_MAX_SCHEDULE];
   int frames;        /* [output] shape snapshots over one period */
   int points;        /* [output] points along the filament */

@@ -237,8 +237,8 @@ static int close_rod(const whirl_scene *sc, const char *out_path, frames *fr,
   if (!fr->io_error &&
       ((st = save_state(fr)) || (st = whirl_output_observables(fr->h, &res->obs, &sc->phys)) ||
        (st = whirl_series_solver(fr->h, res)) ||
-       (st = whirl_series_xdmf_views(fr->h, &fr->s, fr->flushed,
-                                     sc->phys.radius / sc->phys.length)) ||
+       (!sc->no_views && (st = whirl_series_xdmf_views(fr->h, &fr->s, fr->flushed,
+                                                       sc->phys.radius / sc->phys.length))) ||
        (st = whirl_h5_flush(fr->h)) ||
        (complete && (st = whirl_h5_attr_int(fr->h, "/", "complete", 1))))) {
     fr->io_error = 1;
@@ -268,7 +268,7 @@ static int close_rod(const whirl_scene *sc, const char *out_path, frames *fr,
   if (st != WHIRL_OK) {
     return st;
   }
-  return whirl_series_xdmf_write(out_path, &fr->s, fr->flushed);
+  return sc->no_views ? WHIRL_OK : whirl_series_xdmf_write(out_path, &fr->s, fr->flushed);
 }
 
 /* The scene in the rod's units (lengths over L, times over tau). */

@@ -400,6 +400,7 @@ int whirl_sweep_index(const whirl_sweep *sw, long i, int k)
 static int point_scene(const whirl_sweep *sw, long i, whirl_scene *sc)
 {
   *sc = sw->base;
+  sc->no_views = 1; /* the sweep copies the point's /series, not its views */
   for (int k = 0; k < sw->naxes; k++) {
     int st = apply(sc, sw, k, whirl_sweep_index(sw, i, k));
     if (st != WHIRL_OK) {
