@@ -96,15 +96,29 @@ def cases():
                                                              "numerics.steady_tol=1e-8"], finer(ref50, "Fz", 1e-4)))
 
     def torque_step(w, r):
+        # the run's final state against the speed-controlled steady states (Newton, an independent
+        # solve) at the run's torque: Fz interpolated in ln Tz between the two stable branch points
+        # that bracket it nearest the run's Sp (the fast branch of Tz 0.5 lies at Sp ~ 4e4, so the
+        # branch is traced to 1e5); tolerance 2e-3: the run's own steady test (1e-6 of the rates)
+        # and the interpolation between points ~25 % apart in Sp (Fz is smooth: ~1e-3)
         if refused(r):
             return refused(r)
-        sp = last(r, "Sp")
-        c = w.run(["continue", "--psi", "15", "--no-twist", "--segments", "40"] + S + ["--sp", "0.1:1e4"])
+        sp, tz = last(r, "Sp"), last(r, "Tz")
+        c = w.run(["continue", "--psi", "15", "--no-twist", "--segments", "40"] + S + ["--sp", "0.1:1e5"])
         d = c.tsv()
-        tz = last(r, "Tz")
-        st_ = d["stable"] > 0.5
-        i = np.argmin(np.abs(np.log(d["Tz"][st_] / tz)) + np.abs(np.log(d["Sp"][st_] / sp)))
-        return within(last(r, "Fz"), d["Fz"][st_][i], "the stable steady state at the same Tz (`%s`)" % c.cmd, 0.02)
+        best = None
+        for k in range(len(d["Sp"]) - 1):
+            if d["stable"][k] > 0.5 and d["stable"][k + 1] > 0.5 and \
+                    (d["Tz"][k] - tz) * (d["Tz"][k + 1] - tz) <= 0 and d["Tz"][k] != d["Tz"][k + 1]:
+                u = math.log(tz / d["Tz"][k]) / math.log(d["Tz"][k + 1] / d["Tz"][k])
+                spk = d["Sp"][k] * (d["Sp"][k + 1] / d["Sp"][k]) ** u
+                fz = d["Fz"][k] + u * (d["Fz"][k + 1] - d["Fz"][k])
+                if best is None or abs(math.log(spk / sp)) < abs(math.log(best[0] / sp)):
+                    best = (spk, fz)
+        if best is None:
+            return "WRONG: no stable steady state at Tz = %s on `%s`" % (g(tz, 6), c.cmd)
+        return within(last(r, "Fz"), best[1], "the stable steady state at the same Tz, Sp %s (`%s`)" %
+                      (g(best[0], 5), c.cmd), 2e-3)
     out.append(("abrupt torque step 0 -> Tz 0.5", ["run", "scenes/rampB-0mm.ini", "--no-output", "--set", "drive.tz=0.5",
                                                   "--set", "drive.schedule=0:1", "--set", "numerics.t_end=8000"],
                 torque_step))
