@@ -107,4 +107,28 @@ e30=$($BIN linear --cusp --psi 30 | sed '/^#/d' | awk -F'\t' 'NR == 2 { print $2
 awk -v a="$e15" -v b="$e30" 'BEGIN { r = b / a; exit !(r > 2 - 1e-7 && r < 2 + 1e-7) }' \
   && ok "E_c(30) = 2 E_c(15) (Brent to 1e-12; 1e-7)" || bad "E_c scaling" "$e15 $e30"
 
+# --- a coarse steady walk stays on its branch. At psi 89 deg, --sp
+# 0.1:1e4:17 stepped from Sp 562 to 1155 onto another state (delta 0.234
+# where the branch has 0.066) and failed at Sp 3457; now a step whose state
+# lands far from its prediction is taken again in smaller steps. The same
+# branch as the finely resolved walk (200 points, steps of 7 %): at Sp = 1e4,
+# the same Newton tolerance: 1e-8 relative
+SL=114.9425
+expect "psi 89, 17 points" 0 $BIN steady --no-twist --slenderness $SL --psi 89 --sp 0.1:1e4:17
+table | tail -1 | cut -f1-6 >"$TMPD/c17"
+expect "psi 89, 200 points" 0 $BIN steady --no-twist --slenderness $SL --psi 89 --sp 0.1:1e4:200
+table | tail -1 | cut -f1-6 >"$TMPD/c200"
+paste "$TMPD/c17" "$TMPD/c200" | awk -F'\t' '{ for (i = 1; i <= 6; i++) { d = $i - $(i + 6); if (d < 0) d = -d;
+  a = $(i + 6); if (a < 0) a = -a; if (d > 1e-8 * a) exit 1 } }' \
+  && ok "coarse walk on the fine walk's branch at Sp 1e4" || bad "coarse walk" "$(cat "$TMPD/c17" "$TMPD/c200")"
+# a single Sp far from the start (the walk from Sp 1 in factor-4 steps) gives
+# the state the fine sweep reaches (psi 89.5: two states at Sp 1000)
+expect "psi 89.5 at Sp 1000 alone" 0 $BIN steady --no-twist --slenderness $SL --psi 89.5 --sp 1000:1000:1
+table | tail -1 | cut -f1-6 >"$TMPD/s1"
+expect "psi 89.5 swept to 1000" 0 $BIN steady --no-twist --slenderness $SL --psi 89.5 --sp 0.1:1000:100
+table | tail -1 | cut -f1-6 >"$TMPD/s100"
+paste "$TMPD/s1" "$TMPD/s100" | awk -F'\t' '{ for (i = 1; i <= 6; i++) { d = $i - $(i + 6); if (d < 0) d = -d;
+  a = $(i + 6); if (a < 0) a = -a; if (d > 1e-8 * a) exit 1 } }' \
+  && ok "single Sp on the swept branch" || bad "single Sp" "$(cat "$TMPD/s1" "$TMPD/s100")"
+
 finish

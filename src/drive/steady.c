@@ -27,6 +27,7 @@ struct whirl_steady {
   int n;
   double sp;      /* Sp of the current state, 0 before the first solve */
   double *y, *yp, *trial;
+  double *guess; /* the prediction a walk's solve started from (the branch check) */
   double *tan;    /* dy/d ln Sp at the current state (tangent predictor) */
   int tan_ok;     /* tan belongs to the current state */
   double *past[NPAST]; /* the states before the current one on the walk, newest first, */
@@ -42,6 +43,14 @@ struct whirl_steady {
 #define STEADY_FTOL 1e-10
 #define STEADY_YTOL 1e-11
 #define STEADY_MAXIT 30
+/* A walk's step whose state converges farther than this (over L, any node)
+ * from its prediction is taken again at a quarter of the step: the walk
+ * follows one branch.  Found at psi 89 deg, --sp 0.1:1e4:17: the step Sp
+ * 562 -> 1155 converged 0.375 L from its prediction, on another state
+ * (delta 0.234 where the branch has 0.066), and the walk failed later on it.
+ * Along a resolved walk the predictions are far closer (at most 4.6e-4 L
+ * over the 100-point sweep of make bench). */
+#define STEADY_JUMP 0.05
 
 typedef struct {
   whirl_steady *st;
@@ -74,12 +83,13 @@ whirl_steady *whirl_steady_alloc(const whirl_rod_params *p)
     st->y = malloc((size_t)st->n * sizeof *st->y);
     st->yp = calloc((size_t)st->n, sizeof *st->yp);
     st->trial = malloc((size_t)st->n * sizeof *st->trial);
+    st->guess = malloc((size_t)st->n * sizeof *st->guess);
     st->tan = malloc((size_t)st->n * sizeof *st->tan);
     for (int k = 0; k < NPAST; k++) {
       st->past[k] = malloc((size_t)st->n * sizeof *st->past[k]);
     }
   }
-  int ok = st->rod && st->nw && st->y && st->yp && st->trial && st->tan;
+  int ok = st->rod && st->nw && st->y && st->yp && st->trial && st->guess && st->tan;
   for (int k = 0; k < NPAST; k++) {
     ok = ok && st->past[k];
   }
@@ -101,6 +111,7 @@ void whirl_steady_free(whirl_steady *st)
     free(st->y);
     free(st->yp);
     free(st->trial);
+    free(st->guess);
     free(st->tan);
     for (int k = 0; k < NPAST; k++) {
       free(st->past[k]);
@@ -205,9 +216,27 @@ static int solve_at(whirl_steady *st, double sp, int pred)
   } else {
     memcpy(st->trial, st->y, (size_t)st->n * sizeof *st->trial);
   }
+  const int walk = pred && st->sp > 0;
+  if (walk) {
+    memcpy(st->guess, st->trial, (size_t)st->n * sizeof *st->guess);
+  }
   int rc = whirl_newton_solve(st->nw, steady_residual, steady_jacobian, &c, st->trial, STEADY_FTOL, STEADY_YTOL,
                               STEADY_MAXIT, &s);
   add_stats(st, &s);
+  if (rc == WHIRL_OK && walk) { /* the branch check: positions only (tensions, angles scale otherwise) */
+    const int nb = whirl_rod_block(st->rod);
+    double far = 0;
+    for (int i = 0; i < st->n; i++) {
+      if (i % nb < 3) {
+        far = fmax(far, fabs(st->trial[i] - st->guess[i]));
+      }
+    }
+    if (!(far <= STEADY_JUMP)) {
+      rc = whirl_error_set(WHIRL_ENUMERIC,
+                           "steady: the state at Sp = %g converged %.3g L from its prediction "
+                           "(another branch?)", sp, far);
+    }
+  }
   if (rc == WHIRL_OK) {
     if (!pred || st->sp == 0) {
       st->npast = 0;
