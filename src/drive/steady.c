@@ -567,12 +567,11 @@ void whirl_steady_observables(whirl_steady *st, whirl_observables *obs)
   whirl_rod_observables(st->rod, st->sp, st->y, st->yp, obs);
 }
 
-int whirl_steady_pinned(whirl_steady *st, double sp, const double m[3])
+/* The pinned rod at rest, standing along z from its anchor (the point below
+ * the straight rod's first node): x_i = x_0 + s_i e_z, tensions and material
+ * angles 0. */
+static void stand_along_z(whirl_steady *st)
 {
-  if (!(sp != 0 && isfinite(sp)) || !(isfinite(m[0]) && isfinite(m[1]) && isfinite(m[2]))) {
-    WHIRL_FAIL(WHIRL_EINVAL, "steady: Sp = %g and the couple must be finite, Sp nonzero", sp);
-  }
-  /* the pinned rod at rest stands along z: x_i = x_0 + s_i e_z */
   whirl_rod_straight(st->rod, st->y);
   const int nb = whirl_rod_block(st->rod), nn = st->n / nb;
   double x0[3]; /* the anchor: the straight rod's nodes are x_0 + s_i t_0 */
@@ -584,8 +583,18 @@ int whirl_steady_pinned(whirl_steady *st, double sp, const double m[3])
     x[0] = x0[0];
     x[1] = x0[1];
     x[2] = x0[2] + (double)(b + 1) / nn;
-    x[3] = 0;
+    for (int k = 3; k < nb; k++) {
+      x[k] = 0;
+    }
   }
+}
+
+int whirl_steady_pinned(whirl_steady *st, double sp, const double m[3])
+{
+  if (!(sp != 0 && isfinite(sp)) || !(isfinite(m[0]) && isfinite(m[1]) && isfinite(m[2]))) {
+    WHIRL_FAIL(WHIRL_EINVAL, "steady: Sp = %g and the couple must be finite, Sp nonzero", sp);
+  }
+  stand_along_z(st);
   st->sp = sp;
   st->tan_ok = 0;
   st->npast = 0;
@@ -843,21 +852,9 @@ int whirl_steady_pinned_spin(whirl_steady *st, double sp, const double m[3], dou
     WHIRL_FAIL(WHIRL_ENOMEM, "steady: no memory for the relative equilibrium (N = %d)", nn);
   }
   w.omega = sp;
-  /* at rest along z (the anchor below the straight rod's first node), no
-   * twist, the frames still in the lab: omega_3 = Sp + Omega_s = 0 */
-  whirl_rod_straight(st->rod, st->y);
-  double x0[3];
-  for (int d = 0; d < 3; d++) {
-    x0[d] = 2 * st->y[d] - st->y[nb + d];
-  }
-  for (int b = 0; b < nn; b++) {
-    double *x = st->y + nb * b;
-    x[0] = x0[0];
-    x[1] = x0[1];
-    x[2] = x0[2] + (double)(b + 1) / nn;
-    x[3] = 0;
-    x[4] = 0;
-  }
+  /* at rest along z, no twist, the frames still in the lab: omega_3 = Sp +
+   * Omega_s = 0 */
+  stand_along_z(st);
   double *u = st->trial;
   memcpy(u, st->y, (size_t)st->n * sizeof *u);
   u[SPIN_SLOT] = -sp;
